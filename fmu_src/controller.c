@@ -1,0 +1,242 @@
+/* One tick of the stabilizer (docs/controller.md 2): the servo layer's attitude estimate, the
+ * measurement, the CoM/ZMP control layer and the posture/force control layer of the paper's
+ * Fig. 2, then the inverse kinematics of the modified frames. */
+#include <math.h>
+
+#include "controller.h"
+#include "ground_frame.h"
+#include "robot_kinematics.h"
+#include "rotation.h"
+#include "whole_body_ik.h"
+#include "zmp_distributor.h"
+
+enum { STATUS_ZMP_NOT_MEASURABLE = 16, STATUS_INPUT_REJECTED = 32 };
+
+void controller_reset(ControllerState *s)
+{
+    attitude_estimator_reset(&s->attitude);
+    com_velocity_reset(&s->com_vel);
+    com_velocity_reset(&s->com_vel_ref);
+    s->zmp_ground[0] = s->zmp_ground[1] = 0.0;
+    lipm_gains_reset(&s->gains);
+    foot_torque_damping_reset(&s->foot);
+    foot_force_difference_reset(&s->force_diff);
+    chest_posture_reset(&s->chest);
+    s->fallen = 0;
+    s->input_rejected = 0;
+    s->tick = 0;
+}
+
+static double third_pole(const RealVariables *r, const BooleanVariables *b)
+{
+    /* -omega_c, the stable pole of the pendulum: the best CoM/ZMP regulator (IV-C, [23]) */
+    return b->lipm_pole3_is_minus_omega ? -sqrt(r->gravity / r->lipm_z_c) : r->lipm_pole3;
+}
+
+void controller_update_calculated(ControllerState *s, RealVariables *r, const BooleanVariables *b)
+{
+    lipm_gains_update(&s->gains, r->lipm_z_c, r->lipm_T_p, r->lipm_pole1, r->lipm_pole2,
+                      third_pole(r, b), r->gravity);
+    r->lipm_K1 = s->gains.K[0];
+    r->lipm_K2 = s->gains.K[1];
+    r->lipm_K3 = s->gains.K[2];
+}
+
+void controller_tick(ControllerState *s, RealVariables *r, IntegerVariables *iv,
+                     BooleanVariables *b)
+{
+    const double dt = r->dt;
+    const double g = r->gravity;
+    const double fz_min = r->contact_fz_threshold;
+    int status = 0;
+
+    controller_update_calculated(s, r, b);
+
+    /* 2.1 servo layer: pelvis roll and pitch */
+    const double gyro[3] = {r->sensor_imu_gyro_x, r->sensor_imu_gyro_y, r->sensor_imu_gyro_z};
+    const double acc[3] = {r->sensor_imu_acc_x, r->sensor_imu_acc_y, r->sensor_imu_acc_z};
+    attitude_estimator_update(&s->attitude, gyro, acc, dt, r->estimator_q_angle,
+                              r->estimator_q_bias, r->estimator_r_acc);
+    const double roll = s->attitude.angle[0], pitch = s->attitude.angle[1];
+
+    /* 2.2 frames of the pattern and of the measured robot; the pelvis position and yaw are not
+     * sensed, so the measured robot borrows the pattern's: only differences of its positions and
+     * ground-frame quantities are used, and these do not depend on them. */
+    const double base_p[3] = {r->ref_base_x, r->ref_base_y, r->ref_base_z};
+    const double base_rpy[3] = {r->ref_base_roll, r->ref_base_pitch, r->ref_base_yaw};
+    const double meas_rpy[3] = {roll, pitch, r->ref_base_yaw};
+    RobotFrames pat, meas;
+    robot_fk(base_p, base_rpy, r->ref_q, &pat);
+    robot_fk(base_p, meas_rpy, r->sensor_q, &meas);
+
+    double chest_rpy[3], chest_rpy_ref[3];
+    rot_to_rpy(meas.chest_R, chest_rpy);
+    rot_to_rpy(pat.chest_R, chest_rpy_ref);
+
+    const FootWrench wrench[2] = {
+        {r->sensor_ft_R_fx, r->sensor_ft_R_fy, r->sensor_ft_R_fz,
+         r->sensor_ft_R_mx, r->sensor_ft_R_my, r->sensor_ft_R_mz},
+        {r->sensor_ft_L_fx, r->sensor_ft_L_fy, r->sensor_ft_L_fz,
+         r->sensor_ft_L_mx, r->sensor_ft_L_my, r->sensor_ft_L_mz}};
+    /* the paper's foot torque tau = (p_i - p) x f is minus the ground moment about the sole */
+    const double tau[2][2] = {{-wrench[0][3], -wrench[0][4]}, {-wrench[1][3], -wrench[1][4]}};
+    const double fz[2] = {wrench[0][2], wrench[1][2]};
+
+    /* 2.3 support phase of the pattern; contact confirmed by the measured normal force */
+    const SupportPhase phase = support_phase(b->ref_contact_R, b->ref_contact_L);
+    const int contact[2] = {b->ref_contact_R && fz[0] >= fz_min, b->ref_contact_L && fz[1] >= fz_min};
+
+    /* 2.4 ground frames */
+    GroundFrame G, G_ref;
+    ground_frame_from_soles(phase, meas.sole_p, meas.sole_R, &G);
+    ground_frame_from_soles(phase, pat.sole_p, pat.sole_R, &G_ref);
+
+    /* 2.5 CoM and ZMP in the ground frames */
+    double com_G[3], com_ref_G[3];
+    ground_to_local(&G, meas.com, com_G);
+    ground_to_local(&G_ref, pat.com, com_ref_G);
+    com_velocity_update(&s->com_vel, phase, &G, meas.com, meas.sole_p, dt, r->estimator_com_vel_T);
+    com_velocity_update(&s->com_vel_ref, phase, &G_ref, pat.com, pat.sole_p, dt,
+                        r->estimator_com_vel_T);
+
+    double zmp_w[2];
+    if (measured_zmp(meas.sole_p, meas.sole_R, wrench, G.o[2], fz_min, zmp_w)) {
+        const double p[3] = {zmp_w[0], zmp_w[1], G.o[2]};
+        double p_G[3];
+        ground_to_local(&G, p, p_G);
+        s->zmp_ground[0] = p_G[0];
+        s->zmp_ground[1] = p_G[1];
+    } else {
+        status |= STATUS_ZMP_NOT_MEASURABLE;   /* both feet unloaded: hold the last ZMP */
+    }
+    double zmp_ref_G[3];
+    {
+        const double p[3] = {r->ref_zmp_x, r->ref_zmp_y, G_ref.o[2]};
+        ground_to_local(&G_ref, p, zmp_ref_G);
+    }
+
+    /* 2.6 CoM/ZMP control layer: the modified ZMP reference p^{d*}, per ground-frame axis */
+    const double p_aux[2] = {r->lipm_p_aux_x, r->lipm_p_aux_y};
+    double p_star[3] = {0.0, 0.0, 0.0};
+    for (int a = 0; a < 2; a++) {
+        const double x[3] = {com_G[a], s->com_vel.vel[a], s->zmp_ground[a]};
+        const double x_ref[3] = {com_ref_G[a], s->com_vel_ref.vel[a], zmp_ref_G[a]};
+        if (!b->enable_lipm || phase == PHASE_NONE)
+            p_star[a] = zmp_ref_G[a];
+        else if (iv->lipm_mode == 1)
+            p_star[a] = lipm_preliminary_zmp(r->lipm_k_p, r->lipm_k_d, p_aux[a], x, x_ref);
+        else
+            p_star[a] = lipm_tracking_zmp(s->gains.K, x, x_ref);
+    }
+    double p_star_w[3];
+    ground_to_world(&G_ref, p_star, p_star_w);
+
+    /* 2.7 ZMP distributor, on the pattern's soles */
+    const SolePolygon poly = {r->robot_sole_x_min, r->robot_sole_x_max, r->robot_sole_y_inner,
+                              r->robot_sole_y_outer};
+    ZmpDistribution dist;
+    zmp_distribute(p_star_w, phase, pat.sole_p, pat.sole_R, &poly, r->robot_mass, g, &dist);
+
+    /* 2.8-2.10 posture/force control layer */
+    if (b->enable_foot_damping)
+        foot_torque_damping_update(&s->foot, (const double (*)[2])dist.tau_sole, tau, contact,
+                                   r->foot_damping_D_roll, r->foot_damping_D_pitch,
+                                   r->foot_damping_T, dt, r->foot_damping_max_angle);
+    else
+        foot_torque_damping_reset(&s->foot);
+
+    if (b->enable_force_diff)
+        foot_force_difference_update(&s->force_diff, dist.f_z, fz, contact[0] && contact[1],
+                                     r->force_diff_D, r->force_diff_T, dt, r->force_diff_max_z);
+    else
+        foot_force_difference_reset(&s->force_diff);
+
+    if (b->enable_chest) {
+        const double rp_ref[2] = {chest_rpy_ref[0], chest_rpy_ref[1]};
+        const double rp[2] = {chest_rpy[0], chest_rpy[1]};
+        chest_posture_update(&s->chest, rp_ref, rp, r->chest_k_C, r->chest_T_C, dt,
+                             r->chest_max_angle);
+    } else {
+        chest_posture_reset(&s->chest);
+    }
+
+    /* 2.11 the modified frames, and their inverse kinematics */
+    BodyFrames pattern, modified;
+    for (int k = 0; k < 3; k++)
+        pattern.pelvis_p[k] = base_p[k];
+    rot_copy(pat.pelvis_R, pattern.pelvis_R);
+    rot_copy(pat.chest_R, pattern.chest_R);
+    for (int i = 0; i < 2; i++) {
+        for (int k = 0; k < 3; k++)
+            pattern.sole_p[i][k] = pat.sole_p[i][k];
+        rot_copy(pat.sole_R[i], pattern.sole_R[i]);
+    }
+    modified = pattern;
+    foot_torque_damping_apply(&s->foot, 0, pattern.sole_R[0], modified.sole_R[0]);
+    foot_torque_damping_apply(&s->foot, 1, pattern.sole_R[1], modified.sole_R[1]);
+    double phi_ctrl = 0.0;
+    if (iv->force_diff_mode == 0)
+        phi_ctrl = foot_force_difference_pelvis(&s->force_diff, r->robot_hip_distance,
+                                                pattern.pelvis_R, modified.pelvis_R);
+    else
+        foot_force_difference_soles(&s->force_diff, (const double (*)[3])pattern.sole_p,
+                                    modified.sole_p);
+    chest_posture_apply(&s->chest, pattern.chest_R, modified.chest_R);
+    status |= whole_body_ik(r->ref_q, &pattern, &modified, r->cmd_q);
+
+    /* 2.12 diagnostics */
+    if (fabs(roll) > r->fall_tilt_limit || fabs(pitch) > r->fall_tilt_limit)
+        s->fallen = 1;
+    if (s->input_rejected)
+        status |= STATUS_INPUT_REJECTED;
+    s->input_rejected = 0;
+
+    double w[3];
+    ground_to_world(&G_ref, com_G, w);   /* the ground frame tracked through the pattern (IV-A) */
+    r->est_com_x = w[0];
+    r->est_com_y = w[1];
+    r->est_com_z = w[2];
+    r->est_com_vel_x = s->com_vel.vel[0];
+    r->est_com_vel_y = s->com_vel.vel[1];
+    {
+        const double p[3] = {s->zmp_ground[0], s->zmp_ground[1], 0.0};
+        ground_to_world(&G_ref, p, w);
+        r->est_zmp_x = w[0];
+        r->est_zmp_y = w[1];
+    }
+    r->est_pelvis_roll = roll;
+    r->est_pelvis_pitch = pitch;
+    r->est_chest_roll = chest_rpy[0];
+    r->est_chest_pitch = chest_rpy[1];
+    r->est_tau_R_x = tau[0][0];
+    r->est_tau_R_y = tau[0][1];
+    r->est_tau_L_x = tau[1][0];
+    r->est_tau_L_y = tau[1][1];
+    r->pattern_com_x = pat.com[0];
+    r->pattern_com_y = pat.com[1];
+    r->pattern_com_z = pat.com[2];
+    r->pattern_com_vel_x = s->com_vel_ref.vel[0];
+    r->pattern_com_vel_y = s->com_vel_ref.vel[1];
+    r->ctrl_zmp_x = p_star_w[0];
+    r->ctrl_zmp_y = p_star_w[1];
+    r->ctrl_alpha = dist.alpha;
+    r->ctrl_tau_R_x = dist.tau_sole[0][0];
+    r->ctrl_tau_R_y = dist.tau_sole[0][1];
+    r->ctrl_tau_L_x = dist.tau_sole[1][0];
+    r->ctrl_tau_L_y = dist.tau_sole[1][1];
+    r->ctrl_foot_R_roll = s->foot.delta[0][0];
+    r->ctrl_foot_R_pitch = s->foot.delta[0][1];
+    r->ctrl_foot_L_roll = s->foot.delta[1][0];
+    r->ctrl_foot_L_pitch = s->foot.delta[1][1];
+    r->ctrl_z_ctrl = s->force_diff.z_ctrl;
+    r->ctrl_pelvis_roll = phi_ctrl;
+    r->ctrl_chest_roll = s->chest.dphi;
+    r->ctrl_chest_pitch = s->chest.dtheta;
+    iv->diag_phase = (int)phase;
+    iv->diag_status = status;
+    iv->diag_tick = s->tick;
+    b->diag_contact_R = contact[0];
+    b->diag_contact_L = contact[1];
+    b->diag_fallen = s->fallen;
+    s->tick++;
+}
