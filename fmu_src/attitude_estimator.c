@@ -48,10 +48,10 @@ void attitude_estimator_update(AttitudeEstimator *s, const double gyro[3], const
         s->angle[0] = roll_acc;
         s->angle[1] = pitch_acc;
         s->bias[0] = s->bias[1] = 0.0;
-        for (int a = 0; a < 2; a++) {
-            s->P[a][0] = r_acc;
-            s->P[a][1] = s->P[a][2] = s->P[a][3] = 0.0;
-        }
+        /* The robot starts standing still: its first tilt is taken as known (P = 0), so the
+         * gain grows from 0 to its steady state rather than starting at 1/2. */
+        for (int a = 0; a < 2; a++)
+            s->P[a][0] = s->P[a][1] = s->P[a][2] = s->P[a][3] = 0.0;
         s->initialized = 1;
         return;
     }

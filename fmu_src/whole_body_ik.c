@@ -52,8 +52,10 @@ int whole_body_ik(const double ref_q[HRP4C_NJ], const BodyFrames *pattern,
         sole_relative_to_pelvis(modified, side, rel_p, rel_R);
         if (robot_leg_ik(side, rel_p, rel_R, q_mod))
             status |= leg_status[side];
+        /* Either IK falling back to its nearest solution spoils the correction. */
         sole_relative_to_pelvis(pattern, side, rel_p, rel_R);
-        robot_leg_ik(side, rel_p, rel_R, q_pat);
+        if (robot_leg_ik(side, rel_p, rel_R, q_pat))
+            status |= leg_status[side];
         clamped |= add_correction(ref_q, leg_first[side], 6, q_mod, q_pat, cmd_q);
     }
 

@@ -121,6 +121,9 @@ def leg_ik_function(side: str, model: RobotModel | None = None) -> ca.Function:
     c2 = rx * rx + wz * wz
     q_knee = 2.0 * ca.atan2(ca.sqrt(ca.fmax((a + b) ** 2 - c2, 0.0)),
                             ca.sqrt(ca.fmax(c2 - (a - b) ** 2, 0.0)))
+    # On the projected shell the knee is exactly stretched (0) or folded (pi): the half-angle
+    # form has an infinite slope there, and rounding of c2 would move it by ~1e-8 rad.
+    q_knee = ca.if_else(too_far, 0.0, ca.if_else(too_close, ca.pi, q_knee))
     # Ankle pitch: the angle from the hip direction in the ankle-pitch frame, w = (r_x, w_z),
     # to the one in the shank frame, u = (-a sin q_knee, b + a cos q_knee) (x, z components).
     ux, uz = -a * ca.sin(q_knee), b + a * ca.cos(q_knee)
