@@ -42,7 +42,7 @@ $(GEN)/hrp4c_kinematics.c $(GEN)/hrp4c_kinematics.h $(GEN)/hrp4c_model.h &: $(ST
 	$(PY) -m robot_model.codegen --out $(GEN)
 
 # The variable table -> modelDescription.xml, the C variable tables, the FMU documentation.
-$(GEN)/fmu_variables.c $(GEN)/fmu_variables.h $(FMUDIR)/modelDescription.xml $(FMUDIR)/documentation/index.html &: $(STAMP) modelDescription/variables.csv $(wildcard modelDescription/*.py) robot_model/hrp4c.urdf
+$(GEN)/fmu_variables.c $(GEN)/fmu_variables.h $(FMUDIR)/modelDescription.xml $(FMUDIR)/documentation/index.html &: $(STAMP) modelDescription/variables.csv $(wildcard modelDescription/*.py) robot_model/hrp4c.urdf $(wildcard fmu_src/*.c)
 	$(PY) modelDescription/generate.py --gen-dir $(GEN) --fmu-dir $(FMUDIR)
 
 generate: $(GEN_SRC) $(GEN_HDR) $(FMUDIR)/modelDescription.xml

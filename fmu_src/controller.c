@@ -187,9 +187,8 @@ void controller_tick(ControllerState *s, RealVariables *r, IntegerVariables *iv,
     /* 2.12 diagnostics */
     if (fabs(roll) > r->fall_tilt_limit || fabs(pitch) > r->fall_tilt_limit)
         s->fallen = 1;
-    if (s->input_rejected)
+    if (s->input_rejected)   /* cleared by the host at the end of the communication step */
         status |= STATUS_INPUT_REJECTED;
-    s->input_rejected = 0;
 
     double w[3];
     ground_to_world(&G_ref, com_G, w);   /* the ground frame tracked through the pattern (IV-A) */

@@ -21,7 +21,7 @@ typedef struct {
     FootForceDifference force_diff;
     ChestPosture chest;
     int fallen;
-    int input_rejected;            /* an input value was rejected since the last tick */
+    int input_rejected;            /* an input was rejected in this communication step */
     int tick;
 } ControllerState;
 

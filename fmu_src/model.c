@@ -40,6 +40,11 @@ void model_note_rejected_input(Model *m)
     m->ctrl.input_rejected = 1;
 }
 
+void model_end_step(Model *m)
+{
+    m->ctrl.input_rejected = 0;
+}
+
 /* Relations between parameters that their individual min/max cannot express. */
 static ModelStatus check_parameters(const Model *m, ModelLogger log, void *context)
 {
@@ -94,7 +99,9 @@ static ModelStatus run_tick(Model *m, ModelLogger log, void *context)
 
 ModelStatus model_initialize(Model *m, ModelLogger log, void *context)
 {
+    const int rejected = m->ctrl.input_rejected;   /* set during initialisation mode */
     controller_reset(&m->ctrl);
+    m->ctrl.input_rejected = rejected;
     m->i.diag_status = 0;
     return run_tick(m, log, context);
 }

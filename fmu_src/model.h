@@ -33,7 +33,11 @@ ModelStatus model_initialize(Model *m, ModelLogger log, void *context);
 ModelStatus model_tick(Model *m, ModelLogger log, void *context);
 /* The controller period dt (s). */
 double model_period(const Model *m);
-/* The host rejected a non-finite input value and kept the last good one. */
+/* The host rejected a non-finite input value and kept the last good one: every tick of the
+ * coming communication step reports it (diag.status bit 32). */
 void model_note_rejected_input(Model *m);
+/* The host finished a communication step (or the initialisation): clears what
+ * model_note_rejected_input noted. */
+void model_end_step(Model *m);
 
 #endif

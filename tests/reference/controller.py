@@ -11,7 +11,8 @@ input start values are read from it; ``@model:<figure>`` from ``robot_model.load
 
 Tick 0 is the first call of ``tick`` (the FMU runs it in fmi2ExitInitializationMode); tick k the
 (k+1)-th. A non-finite real input is rejected like the FMU's fmi2SetReal does: the last good
-value (initially the start value) is kept and status bit 32 is set in the next tick.
+value (initially the start value) is kept and status bit 32 is set by every tick of that
+communication step (`end_step()` closes a step; `run()` calls it after each row).
 """
 import csv
 import math
@@ -153,6 +154,11 @@ class ReferenceController:
                 value = bool(value)
             self.inputs[name] = value
 
+    def end_step(self):
+        """The end of a communication step (or of the initialisation): a rejected input is
+        reported by the ticks of its own step only (docs/controller.md 2.12, bit 32)."""
+        self.input_rejected = False
+
     def _vec(self, prefix):
         return np.array([self.inputs[f"{prefix}.{n}"] for n in self.joint_names], dtype=float)
 
@@ -273,9 +279,8 @@ class ReferenceController:
         # 2.12 diagnostics
         if abs(phi) > P["fall.tilt_limit"] or abs(theta) > P["fall.tilt_limit"]:
             self.fallen = True
-        if self.input_rejected:
+        if self.input_rejected:       # every tick of the communication step
             status |= STATUS_INPUT_REJECTED
-            self.input_rejected = False
         est_com = Gd.to_world(x_G)
         est_zmp = Gd.to_world([zmp_G[0], zmp_G[1], 0.0])
 
@@ -344,6 +349,7 @@ def run(inputs_table, params=None, controller=None, ticks_per_row=1):
         out = ctrl.tick(row(i))
         for _ in range(ticks_per_row - 1 if i > 0 else 0):
             out = ctrl.tick()
+        ctrl.end_step()
         outs.append(out)
     names = ctrl.outputs
     if isinstance(inputs_table, np.ndarray) and inputs_table.dtype.names:

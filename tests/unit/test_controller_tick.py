@@ -336,6 +336,7 @@ def run_against_reference(fmu_path, tmp_path, scenario, params, h_factor=1, chan
         fmu.set(scenario.inputs[0])
         fmu.fmu.exitInitializationMode()
         r = ref.tick(scenario.inputs[0])
+        ref.end_step()
         c = fmu.get(ref.outputs)
         cmp_.compare(c, r, "tick 0 (exitInitializationMode)")
         calc = fmu.get(["lipm.K1", "lipm.K2", "lipm.K3"])
@@ -366,6 +367,7 @@ def run_against_reference(fmu_path, tmp_path, scenario, params, h_factor=1, chan
             for kk in ticks_now:
                 r = ref.tick()
                 seen.append((r, dict(ref.last)))
+            ref.end_step()
             k += len(ticks_now)
             c = fmu.get(ref.outputs)
             cmp_.compare(c, r, f"{label} step {step} (t = {t:.4f}, last tick {k - 1})")
@@ -484,9 +486,9 @@ def test_communication_step_not_dt(fmu_path, tmp_path, scenario, h_factor, start
 
 @pytest.mark.parametrize("h_factor", [1, 2])
 def test_rejected_input(fmu_path, tmp_path, h_factor):
-    """A non-finite input: fmi2SetReal rejects it (the last good value is kept) and the next
-    tick sets status bit 32, once. Alone and inside a batch of valid values. With h = 2 dt the
-    bit is set by the first tick of the step and cleared by the second (see the report)."""
+    """A non-finite input: fmi2SetReal rejects it (the last good value is kept) and every tick
+    of that communication step sets status bit 32, so the master sees it after fmi2DoStep
+    whatever h is; the next step is clean. Alone and inside a batch of valid values."""
     from fmpy.fmi1 import FMICallException
     sc = Scenario(segments=[("stand", 60)])
     log = []
@@ -508,7 +510,8 @@ def test_rejected_input(fmu_path, tmp_path, h_factor):
     seen, _ = run_against_reference(fmu_path, tmp_path, sc, {}, label="rejected", hook=hook,
                                     h_factor=h_factor)
     status = [r["diag.status"] & 32 for r, _ in seen]
-    assert [k for k, st in enumerate(status) if st] == [21, 41], status
+    expected = [21, 41] if h_factor == 1 else [21, 22, 41, 42]
+    assert [k for k, st in enumerate(status) if st] == expected, status
     print(f"\nfmi2SetReal of a non-finite value: {log}")
 
 
@@ -523,12 +526,14 @@ def test_reset_restarts(fmu_path, tmp_path, scenario):
             fmu.set(scenario.inputs[0])
             fmu.fmu.exitInitializationMode()
             cmp_.compare(fmu.get(ref.outputs), ref.tick(scenario.inputs[0]), f"run {run} tick 0")
+            ref.end_step()
             for k in range(1, 80):
                 fmu.set(scenario.inputs[k])
                 fmu.fmu.doStep(currentCommunicationPoint=(k - 1) * 0.005,
                                communicationStepSize=0.005)
                 cmp_.compare(fmu.get(ref.outputs), ref.tick(scenario.inputs[k]),
                              f"run {run} tick {k}")
+                ref.end_step()
             if run == 0:
                 fmu.fmu.reset()
                 fmu.fmu.setupExperiment(startTime=0.0)
@@ -624,7 +629,10 @@ def test_reference_run_over_a_table(scenario):
         table[n] = [r[n] for r in rows]
     out = refctrl.run(table)
     ctrl = refctrl.ReferenceController()
-    want = [ctrl.tick(r) for r in rows]
+    want = []
+    for r in rows:
+        want.append(ctrl.tick(r))
+        ctrl.end_step()
     assert out.dtype.names[0] == "time" and np.all(out["time"] == table["time"])
     for n in ctrl.outputs:
         assert np.all(out[n] == np.array([w[n] for w in want])), n

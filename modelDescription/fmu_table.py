@@ -1,0 +1,315 @@
+"""The FMU variable table (`variables.csv`) read, expanded and checked.
+
+One row of the table is one FMU variable, except rows whose name contains `{JOINT}`: they
+expand over the revolute joints of the model file, in model order, with
+`vr = base vr + joint index`. Start values `@model:<figure>` come from the robot model
+(`robot_model.load_model()`), `@minus_omega_c` is `-sqrt(start(gravity) / start(lipm.z_c))`.
+
+Everything that `generate.py` writes (modelDescription.xml, the C tables, the documentation)
+comes from the list of `Variable`s that `load_variables()` returns, so the XML and the C
+cannot disagree. Any inconsistency of the table is an error with the row it comes from.
+"""
+from __future__ import annotations
+
+import csv
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+TABLE_PATH = HERE / "variables.csv"
+COLUMNS = ["name", "vr", "type", "causality", "variability", "initial", "start", "unit", "min",
+           "max", "description"]
+JOINT = "{JOINT}"
+
+TYPES = ("Real", "Integer", "Boolean")
+# FMI 2.0, section 2.2.7, table of the allowed combinations (this FMU uses no locals,
+# no independent variable and no constants).
+LEGAL = {
+    ("parameter", "fixed", "exact"),
+    ("parameter", "tunable", "exact"),
+    ("calculatedParameter", "fixed", "calculated"),
+    ("calculatedParameter", "tunable", "calculated"),
+    ("input", "discrete", ""),
+    ("input", "continuous", ""),
+    ("output", "discrete", "calculated"),
+    ("output", "continuous", "calculated"),
+}
+
+# Units of the table with their SI base-unit exponents (FMI 2.0, section 2.2.2) and display units.
+UNITS = {
+    "rad": dict(base={"rad": 1}, display=[("deg", 180.0 / math.pi)]),
+    "rad/s": dict(base={"rad": 1, "s": -1}, display=[("deg/s", 180.0 / math.pi)]),
+    "m": dict(base={"m": 1}, display=[("mm", 1000.0)]),
+    "m/s": dict(base={"m": 1, "s": -1}, display=[]),
+    "m/s2": dict(base={"m": 1, "s": -2}, display=[]),
+    "N": dict(base={"kg": 1, "m": 1, "s": -2}, display=[]),
+    "N.m": dict(base={"kg": 1, "m": 2, "s": -2}, display=[]),
+    "s": dict(base={"s": 1}, display=[("ms", 1000.0)]),
+    "kg": dict(base={"kg": 1}, display=[]),
+    "1/s": dict(base={"s": -1}, display=[]),
+    "N.m.s/rad": dict(base={"kg": 1, "m": 2, "s": -1, "rad": -1}, display=[]),
+    "N.s/m": dict(base={"kg": 1, "s": -1}, display=[]),
+    "rad2": dict(base={"rad": 2}, display=[]),
+    "rad2/s": dict(base={"rad": 2, "s": -1}, display=[]),
+    "rad2/s3": dict(base={"rad": 2, "s": -3}, display=[]),
+    "1": dict(base={}, display=[]),
+}
+BASE_UNIT_ORDER = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
+
+C_IDENTIFIER = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+# One part of a structured name (FMI 2.0, section 2.2.9): letters, digits and '_' here.
+NAME_PART = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+class TableError(ValueError):
+    """The variable table is inconsistent (the message names the row)."""
+
+
+@dataclass
+class Variable:
+    name: str                 # FMU name, e.g. "ref.q.R_HIP_Y"
+    vr: int
+    type: str                 # Real, Integer, Boolean
+    causality: str
+    variability: str
+    initial: str              # "" for inputs (FMI 2.0: no initial attribute on inputs)
+    start: object             # float, int, bool or None (calculated)
+    unit: str                 # "" for Integer and Boolean
+    min: object               # float/int or None
+    max: object
+    description: str
+    field: str                # C struct member, e.g. "ref_q"
+    joint: int | None = None  # joint index for {JOINT} rows
+    row: int = 0              # line of variables.csv
+    start_text: str = ""      # the start column as written (for the documentation)
+
+    @property
+    def is_array(self) -> bool:
+        return self.joint is not None
+
+    @property
+    def c_member(self) -> str:
+        return f"{self.field}[{self.joint}]" if self.is_array else self.field
+
+
+@dataclass
+class Table:
+    variables: list
+    joint_names: tuple
+    figures: dict
+    source_bytes: bytes = field(repr=False, default=b"")
+    model_bytes: bytes = field(repr=False, default=b"")
+
+    def of_type(self, kind: str) -> list:
+        return [v for v in self.variables if v.type == kind]
+
+    def by_name(self, name: str) -> Variable:
+        for v in self.variables:
+            if v.name == name:
+                return v
+        raise KeyError(name)
+
+    def fields(self, kind: str) -> list:
+        """(field, is_array) of the C struct of `kind`, in table order."""
+        seen, result = set(), []
+        for v in self.of_type(kind):
+            if v.field not in seen:
+                seen.add(v.field)
+                result.append((v.field, v.is_array))
+        return result
+
+
+def robot_figures(model) -> dict:
+    """The `@model:` figures of a `robot_model.RobotModel`."""
+    return {
+        "mass": float(model.mass),
+        "hip_distance": float(model.hip_distance),
+        "sole.x_min": float(model.sole.x_min),
+        "sole.x_max": float(model.sole.x_max),
+        "sole.y_inner": float(model.sole.y_inner),
+        "sole.y_outer": float(model.sole.y_outer),
+        "pelvis_height": float(model.pelvis_height),
+    }
+
+
+def _number(text: str, kind: str, where: str):
+    if kind == "Real":
+        try:
+            value = float(text)
+        except ValueError:
+            raise TableError(f"{where}: {text!r} is not a number") from None
+        if not math.isfinite(value):
+            raise TableError(f"{where}: {text!r} is not finite")
+        return value
+    if kind == "Integer":
+        try:
+            value = int(text)
+        except ValueError:
+            raise TableError(f"{where}: {text!r} is not an integer") from None
+        if not -2**31 <= value < 2**31:
+            raise TableError(f"{where}: {text!r} does not fit a 32-bit fmi2Integer")
+        return value
+    raise TableError(f"{where}: a {kind} has no min/max")
+
+
+def _start(text: str, kind: str, where: str, figures: dict, partial: dict):
+    if text.startswith("@model:"):
+        key = text[len("@model:"):]
+        if key not in figures:
+            raise TableError(f"{where}: unknown robot figure {key!r} (known: {sorted(figures)})")
+        if kind != "Real":
+            raise TableError(f"{where}: @model start values are Real")
+        return figures[key]
+    if text == "@minus_omega_c":
+        try:
+            g, z_c = partial["gravity"], partial["lipm.z_c"]
+        except KeyError:
+            raise TableError(f"{where}: @minus_omega_c needs the rows gravity and lipm.z_c "
+                             "before it") from None
+        return -math.sqrt(g / z_c)
+    if text.startswith("@"):
+        raise TableError(f"{where}: unknown start expression {text!r}")
+    if kind == "Boolean":
+        if text not in ("true", "false"):
+            raise TableError(f"{where}: Boolean start must be true or false, not {text!r}")
+        return text == "true"
+    return _number(text, kind, where)
+
+
+def read_rows(path: Path = TABLE_PATH) -> list:
+    with open(path, newline="", encoding="utf-8") as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        if header != COLUMNS:
+            raise TableError(f"{path}: header must be {','.join(COLUMNS)}, not {','.join(header)}")
+        rows = []
+        for line, cells in enumerate(reader, start=2):
+            if not cells or all(not c.strip() for c in cells):
+                continue
+            if len(cells) != len(COLUMNS):
+                raise TableError(f"{path}:{line}: {len(cells)} columns, expected {len(COLUMNS)}")
+            rows.append((line, dict(zip(COLUMNS, (c.strip() for c in cells)))))
+        return rows
+
+
+def expand(rows: list, joint_names, figures: dict, path: Path = TABLE_PATH) -> list:
+    variables = []
+    partial = {}   # start values of the scalar rows read so far (for @minus_omega_c)
+    for line, row in rows:
+        where = f"{path.name}:{line} ({row['name']})"
+        kind = row["type"]
+        if kind not in TYPES:
+            raise TableError(f"{where}: type {kind!r} is not one of {TYPES}")
+        combination = (row["causality"], row["variability"], row["initial"])
+        if combination not in LEGAL:
+            raise TableError(f"{where}: causality/variability/initial {combination} is not "
+                             "allowed by FMI 2.0 (or not supported by the generator)")
+        if kind != "Real" and row["variability"] == "continuous":
+            raise TableError(f"{where}: only Real variables can be continuous")
+        try:
+            base_vr = int(row["vr"])
+        except ValueError:
+            raise TableError(f"{where}: vr {row['vr']!r} is not an integer") from None
+        if not 0 <= base_vr < 2**32:
+            raise TableError(f"{where}: vr out of range")
+        unit = row["unit"]
+        if kind == "Real":
+            if not unit:
+                raise TableError(f"{where}: every Real needs a unit")
+            if unit not in UNITS:
+                raise TableError(f"{where}: unit {unit!r} has no definition in fmu_table.UNITS")
+        elif unit:
+            raise TableError(f"{where}: FMI 2.0 has no unit on {kind} variables")
+        calculated = row["initial"] == "calculated"
+        if calculated and row["start"]:
+            raise TableError(f"{where}: a calculated variable has no start value")
+        if not calculated and not row["start"]:
+            raise TableError(f"{where}: a start value is required")
+        start = None if calculated else _start(row["start"], kind, where, figures, partial)
+        lo = _number(row["min"], kind, where + " min") if row["min"] else None
+        hi = _number(row["max"], kind, where + " max") if row["max"] else None
+        if lo is not None and hi is not None and lo > hi:
+            raise TableError(f"{where}: min {lo} > max {hi}")
+        if start is not None and kind != "Boolean":
+            if lo is not None and start < lo or hi is not None and start > hi:
+                raise TableError(f"{where}: start {start} outside [{lo}, {hi}]")
+        if not row["description"]:
+            raise TableError(f"{where}: every variable needs a description")
+
+        name = row["name"]
+        is_joint = JOINT in name
+        parts = name.replace(JOINT, "J").split(".")
+        if not all(NAME_PART.match(p) for p in parts):
+            raise TableError(f"{where}: {name!r} is not a structured name a.b.c of identifiers")
+        field_name = name.replace("." + JOINT, "").replace(JOINT, "").replace(".", "_")
+        if not C_IDENTIFIER.match(field_name):
+            raise TableError(f"{where}: field {field_name!r} is not a C identifier")
+        if is_joint:
+            if not name.endswith("." + JOINT):
+                raise TableError(f"{where}: {JOINT} must be the last part of the name")
+            for j, joint in enumerate(joint_names):
+                variables.append(Variable(
+                    name=name.replace(JOINT, joint), vr=base_vr + j, type=kind,
+                    causality=row["causality"], variability=row["variability"],
+                    initial=row["initial"], start=start, unit=unit, min=lo, max=hi,
+                    description=row["description"].replace(JOINT, joint), field=field_name,
+                    joint=j, row=line, start_text=row["start"]))
+        else:
+            if JOINT in row["description"]:
+                raise TableError(f"{where}: {JOINT} in the description of a scalar row")
+            variables.append(Variable(
+                name=name, vr=base_vr, type=kind, causality=row["causality"],
+                variability=row["variability"], initial=row["initial"], start=start, unit=unit,
+                min=lo, max=hi, description=row["description"], field=field_name, row=line,
+                start_text=row["start"]))
+            if start is not None:
+                partial[name] = start
+    _check_unique(variables, path)
+    return variables
+
+
+def _check_unique(variables: list, path: Path) -> None:
+    names, vrs, fields = {}, {}, {}
+    for v in variables:
+        if v.name in names:
+            raise TableError(f"{path.name}:{v.row}: name {v.name} already used on line "
+                             f"{names[v.name]}")
+        names[v.name] = v.row
+        key = (v.type, v.vr)
+        if key in vrs:
+            raise TableError(f"{path.name}:{v.row}: {v.type} vr {v.vr} of {v.name} already used "
+                             f"by {vrs[key].name}")
+        vrs[key] = v
+        fkey = (v.type, v.field)
+        if fkey in fields and (fields[fkey].row != v.row):
+            raise TableError(f"{path.name}:{v.row}: C field {v.field} of {v.name} collides with "
+                             f"{fields[fkey].name}")
+        fields[fkey] = v
+    # C struct members of different types must not collide either (one header).
+    by_field = {}
+    for v in variables:
+        other = by_field.setdefault(v.field, v)
+        if other.type != v.type:
+            raise TableError(f"{path.name}:{v.row}: C field {v.field} used by {other.name} "
+                             f"({other.type}) and {v.name} ({v.type})")
+
+
+def load_table(table_path: Path = TABLE_PATH, model=None, model_path: Path | None = None) -> Table:
+    """The expanded, checked table. `model`: a robot_model.RobotModel (default: load_model())."""
+    if model is None:
+        import robot_model
+        model_path = Path(model_path) if model_path else robot_model.URDF_PATH
+        model = robot_model.load_model(model_path)
+    elif model_path is None:
+        import robot_model
+        model_path = robot_model.URDF_PATH
+    figures = robot_figures(model)
+    joint_names = tuple(model.joint_names)
+    if len(joint_names) != len(set(joint_names)):
+        raise TableError("the model's joint names are not unique")
+    table_path = Path(table_path)
+    variables = expand(read_rows(table_path), joint_names, figures, table_path)
+    return Table(variables=variables, joint_names=joint_names, figures=figures,
+                 source_bytes=table_path.read_bytes(), model_bytes=Path(model_path).read_bytes())

@@ -1,0 +1,111 @@
+"""Logging: through the callback only, filtered by category (fmi2SetDebugLogging)."""
+from fmu_harness import ERROR, OK, Instance, initialize, standing_inputs
+
+CATEGORIES = ["logStatusWarning", "logStatusDiscard", "logStatusError", "logStatusFatal",
+              "logCalls", "logController"]
+
+
+def test_logging_off_reports_warnings_and_errors_only(instances, fmu):
+    inst = instances("quiet", logging_on=False)
+    initialize(inst, standing_inputs(fmu.joints))
+    assert inst.set_real({"sensor.imu.acc.z": float("nan")}) == 2  # discard, not reported
+    assert inst.do_step(0.0, 0.005) == OK
+    assert inst.enter_init() == ERROR
+    assert [r.category for r in inst.log] == ["logStatusError"]
+    assert inst.log[0].status == ERROR
+    assert inst.log[0].instance == "quiet"
+    assert "fmi2EnterInitializationMode" in inst.log[0].message
+    assert inst.set_debug_logging(False, ["logStatusError"]) == OK
+    assert inst.set_debug_logging(True, ["logStatusDiscard"]) == OK
+    inst.clear_log()
+    assert inst.enter_init() == ERROR
+    assert inst.set_real({"sensor.imu.acc.z": float("nan")}) == 2
+    assert [r.category for r in inst.log] == ["logStatusDiscard"]
+
+
+def test_logging_on_reports_calls_and_every_category_comes_from_the_description(instances, fmu,
+                                                                               model_description):
+    inst = instances("chatty", logging_on=True)
+    initialize(inst, standing_inputs(fmu.joints))
+    assert inst.set_real({"sensor.imu.acc.z": float("inf")}) == 2
+    assert inst.do_step(0.0, 0.005) == OK
+    assert inst.terminate() == OK
+    calls = inst.messages(category="logCalls")
+    assert any(m.startswith("fmi2ExitInitializationMode") for m in calls)
+    assert any(m.startswith("fmi2DoStep(t=0, h=0.005") for m in calls)
+    assert inst.messages(category="logStatusDiscard")
+    declared = {c.name for c in model_description.logCategories}
+    assert {r.category for r in inst.log} <= declared
+    assert all(r.instance == "chatty" for r in inst.log)
+
+
+def test_set_debug_logging_filters_by_category(instances, fmu):
+    inst = instances("filtered", logging_on=True)
+    assert inst.set_debug_logging(False) == OK          # no categories: all off
+    inst.clear_log()
+    initialize(inst, standing_inputs(fmu.joints))
+    assert inst.terminate() == OK
+    assert inst.terminate() == ERROR                     # even errors are off now
+    assert inst.log == []
+    assert inst.set_debug_logging(True, ["logCalls"]) == OK
+    assert inst.reset() == OK
+    assert inst.terminate() == ERROR
+    assert {r.category for r in inst.log} == {"logCalls"}
+    assert inst.set_debug_logging(True, ["logStatusError"]) == OK
+    assert inst.set_debug_logging(False, ["logCalls"]) == OK
+    inst.clear_log()
+    assert inst.setup() == OK
+    assert inst.terminate() == ERROR
+    assert [r.category for r in inst.log] == ["logStatusError"]
+
+
+def test_unknown_category_is_an_error_and_changes_nothing(instances, fmu):
+    inst = instances("unknown_category", logging_on=False)
+    assert inst.set_debug_logging(True, ["logCalls", "logEverything"]) == ERROR
+    assert "logEverything" in inst.last_error()
+    inst.clear_log()
+    assert inst.setup() == OK
+    assert inst.log == []                                # logCalls was not switched on
+    assert inst.set_debug_logging(True, [None]) == ERROR
+
+
+def test_every_declared_category_can_be_switched_alone(instances, fmu, model_description):
+    inst = instances("each_category")
+    for category in (c.name for c in model_description.logCategories):
+        assert inst.set_debug_logging(False) == OK
+        assert inst.set_debug_logging(True, [category]) == OK, category
+
+
+def test_messages_are_printf_safe_and_nothing_is_printed(fmu, capfd):
+    # A '%' in a message must reach the logger as '%%' (the message is a format string).
+    guid = "{%s%n%d-not-the-guid}"
+    inst = Instance(fmu, "percent", guid=guid)
+    assert not inst.c
+    assert guid in inst.log[0].message
+    good = fmu.instance("quiet_stdout", logging_on=True)
+    initialize(good, standing_inputs(fmu.joints))
+    good.do_step(0.0, 0.02)
+    good.terminate()
+    good.terminate()
+    good.free()
+    out, err = capfd.readouterr()
+    assert out == "" and err == ""
+
+
+def test_controller_warnings_are_reported_without_debug_logging(instances, fmu):
+    """A tilt beyond fall.tilt_limit latches diag.fallen; the controller's warning reaches this
+    instance's logger although loggingOn is false."""
+    inst = instances("fall", logging_on=False)
+    inputs = standing_inputs(fmu.joints)
+    initialize(inst, inputs)
+    inputs.update({"sensor.imu.gyro.y": 3.0})       # pitching forward at 3 rad/s
+    t = 0.0
+    for _ in range(40):
+        assert inst.set_values(inputs) == OK
+        assert inst.do_step(t, 0.005) in (OK, 1)
+        t += 0.005
+    st, fallen = inst.get_boolean(["diag.fallen"])
+    assert fallen == [1]
+    assert inst.messages(status=1, category="logStatusWarning")
+    assert all(r.instance == "fall" for r in inst.log)
+    assert all(r.category in CATEGORIES for r in inst.log)
