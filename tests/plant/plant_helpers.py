@@ -1,0 +1,54 @@
+"""Helpers of the plant tests: frames and wrenches computed straight from PyBullet,
+independently of the plant code."""
+import numpy as np
+import pybullet as p
+
+G = 9.81
+
+
+def link_frame(plant, link):
+    """World (position, R) of a link's URDF frame, straight from PyBullet."""
+    ls = p.getLinkState(plant.robot, link, computeForwardKinematics=1, physicsClientId=plant.cid)
+    return np.array(ls[4]), np.array(p.getMatrixFromQuaternion(ls[5])).reshape(3, 3)
+
+
+def _robot_is_first_body(normal, dir1):
+    """Bullet's first friction direction is btPlaneSpace1 of its normal, which points to the
+    manifold's first body; the friction forces PyBullet reports push that body."""
+    n = np.asarray(normal)
+    if abs(n[2]) > np.sqrt(0.5):
+        t = np.array([0.0, -n[2], n[1]])
+    else:
+        t = np.array([-n[1], n[0], 0.0])
+    return float(np.dot(t, dir1)) > 0
+
+
+def contact_wrench_on_link(plant, link, origin):
+    """Ground wrench on one robot link from getContactPoints: (force, moment about `origin`),
+    world frame. The force acts at the point on the robot (positionOnA)."""
+    F = np.zeros(3)
+    M = np.zeros(3)
+    pts, fns = [], []
+    for cp in p.getContactPoints(bodyA=plant.robot, linkIndexA=link, physicsClientId=plant.cid):
+        if cp[2] not in plant.terrain_ids or cp[9] <= 0:
+            continue
+        s = 1.0 if _robot_is_first_body(cp[7], cp[11]) else -1.0
+        f = cp[9] * np.array(cp[7]) + s * (cp[10] * np.array(cp[11]) + cp[12] * np.array(cp[13]))
+        F += f
+        M += np.cross(np.array(cp[5]) - origin, f)
+        pts.append(cp[5])
+        fns.append(cp[9])
+    return F, M, np.array(pts), np.array(fns)
+
+
+def zmp_from_ft(reading, sole_pos, sole_R, h=0.0):
+    """ZMP on the plane z = h from both F/T readings and the sole poses (docs/controller.md
+    2.5): F = sum R_i f_i, M = sum p_i x R_i f_i + R_i m_i."""
+    F = np.zeros(3)
+    M = np.zeros(3)
+    for side, w in (("R", reading.ft_R), ("L", reading.ft_L)):
+        R = sole_R[side]
+        f = R @ w[:3]
+        F += f
+        M += np.cross(sole_pos[side], f) + R @ w[3:]
+    return np.array([(h * F[0] - M[1]) / F[2], (M[0] + h * F[1]) / F[2]])
