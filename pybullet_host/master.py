@@ -14,6 +14,7 @@ A fall (pelvis too low or tilted) ends the run cleanly; the fall time goes to th
 from __future__ import annotations
 
 import math
+import sys
 import time as wallclock
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -59,7 +60,7 @@ class RunSettings:
     fall_tilt: float = 0.6              # rad of pelvis tilt beyond which it fell
     stop_on_fall: bool = True
     gui: bool = False
-    progress: bool | None = None        # None: a progress bar on runs longer than 5 s
+    progress: bool | None = None        # None: a bar on runs longer than 5 s, in a terminal
     snapshot_times: tuple = ()          # s, PNGs of the robot at these times
     record_truth: bool = True
 
@@ -201,7 +202,8 @@ def _run(s, plant, fmu, pattern, dt, n_ticks, wall0, out_dir, name):
     timing = dict.fromkeys(TIMED, 0.0)
     snapshots, pending = [], sorted(s.snapshot_times)
     fell, fall_time, fall_reason = False, None, ""
-    show_bar = s.progress if s.progress is not None else n_ticks * dt > 5.0
+    show_bar = s.progress if s.progress is not None else (n_ticks * dt > 5.0
+                                                          and sys.stderr.isatty())
     bar = None
     if show_bar:
         from tqdm import tqdm

@@ -134,12 +134,15 @@ class Flat(Terrain):
 
 @dataclass
 class Slope(Terrain):
-    """A constant slope through the world origin: it rises by `angle` (rad) towards the
-    azimuth `direction` (rad, from world +x towards +y), so
-    height(x, y) = tan(angle) * (x cos(direction) + y sin(direction))."""
+    """A constant slope rising by `angle` (rad) towards the azimuth `direction` (rad, from
+    world +x towards +y). With `start` None it passes through the world origin everywhere:
+    height(x, y) = tan(angle) * s, s = x cos(direction) + y sin(direction). With `start` (m)
+    the ground is flat (z = 0) for s < start and the slope begins at the line s = start, as
+    the paper's outdoor walk met its 3 degree slope after some flat ground."""
 
     angle: float = 0.0
     direction: float = 0.0
+    start: float | None = None
     size: float = 30.0
     friction: float = DEFAULT_FRICTION
     body_ids: list = field(default_factory=list, init=False, repr=False)
@@ -155,26 +158,48 @@ class Slope(Terrain):
 
     def build(self, cid: int) -> list[int]:
         n = self.surface_normal
-        quat = _rotation_z_to(n)
         half = self.size / 2
-        # Box centre 0.5 m below the surface along the normal: its top face passes through 0.
-        box = _static_box(cid, (half, half, 0.5), -0.5 * n, quat, visual=_PLANE_MESH is None)
-        self._set_friction(cid, [box])
-        self.body_ids = [box]
-        _checker_floor(cid, 1e-4 * n, quat)
+        if self.start is None:
+            quat = _rotation_z_to(n)
+            # Box centre 0.5 m below the surface along the normal: its top face passes through 0.
+            box = _static_box(cid, (half, half, 0.5), -0.5 * n, quat, visual=_PLANE_MESH is None)
+            self._set_friction(cid, [box])
+            self.body_ids = [box]
+            _checker_floor(cid, 1e-4 * n, quat)
+            return self.body_ids
+        a, d = self.angle, self.direction
+        along = np.array([math.cos(d), math.sin(d), 0.0])
+        hinge = self.start * along
+        # Flat ground up to the hinge line, the slope box hinged on it (its x axis uphill).
+        flat_top = hinge - half * along
+        flat = _static_box(cid, (half, half, 0.5), flat_top - [0.0, 0.0, 0.5],
+                           p.getQuaternionFromEuler([0.0, 0.0, d]))
+        uphill = np.array([math.cos(a) * math.cos(d), math.cos(a) * math.sin(d), math.sin(a)])
+        slope_top = hinge + half * uphill
+        slope = _static_box(cid, (half, half, 0.5), slope_top - 0.5 * n,
+                            p.getQuaternionFromEuler([0.0, -a, d]))
+        self._set_friction(cid, [flat, slope])
+        self.body_ids = [flat, slope]
         return self.body_ids
+
+    def _s(self, x, y):
+        return np.asarray(x, float) * math.cos(self.direction) + np.asarray(y, float) * math.sin(self.direction)
 
     def height(self, x, y):
         t = math.tan(self.angle)
-        return t * (np.asarray(x, float) * math.cos(self.direction)
-                    + np.asarray(y, float) * math.sin(self.direction))
+        s = self._s(x, y)
+        return t * (s if self.start is None else np.maximum(s - self.start, 0.0))
 
     def normal(self, x, y, eps: float = 1e-4) -> np.ndarray:
         shape = np.broadcast(np.asarray(x), np.asarray(y)).shape
-        return np.broadcast_to(self.surface_normal, shape + (3,)).copy()
+        out = np.broadcast_to(self.surface_normal, shape + (3,)).copy()
+        if self.start is not None:
+            out[self._s(x, y) < self.start] = (0.0, 0.0, 1.0)
+        return out
 
     def describe(self) -> dict:
-        return {"kind": "slope", "angle": self.angle, "direction": self.direction}
+        return {"kind": "slope", "angle": self.angle, "direction": self.direction,
+                "start": self.start}
 
 
 @dataclass

@@ -1,0 +1,202 @@
+"""Command line of the co-simulation: `python -m pybullet_host run ...` and `... demo`."""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from .disturbances import Push
+from .master import BLOCKS, SCENARIOS, RunSettings, format_summary, run
+from .sensors import GROUPS, SensorModel
+from .terrain import Board, Flat, Pavement, Slope
+
+DEFAULT_FMU = Path("build/HRP4CStabilizer.fmu")
+
+TERRAIN_HELP = """terrain the robot walks on, knowing nothing of it:
+  flat                              level ground (default)
+  slope:DEG[:AZIMUTH_DEG[:START_M]] a constant slope of DEG degrees rising towards the azimuth
+                                    (degrees from +x, default 0: uphill in the walking
+                                    direction), through the origin; with START_M the ground is
+                                    flat up to START_M metres along the azimuth
+  pavement:AMP_M[:WAVELENGTH_M[:SEED]]
+                                    uneven pavement: smooth random bumps of peak height AMP_M
+                                    (default wavelength 0.5 m, seed 0)
+  board:HEIGHT_M:X_M:Y_M[:LENGTH_M:WIDTH_M]
+                                    a board (a step) of HEIGHT_M at (X_M, Y_M), default
+                                    0.3 m x 0.3 m"""
+
+PUSH_HELP = """a push: FORCE_N:AZIMUTH_DEG:START_S:DURATION_S[:LINK], horizontal, AZIMUTH from
++x towards +y (0 forward, 90 to the left, 180 backward, -90 to the right), on LINK (default
+BODY, the pelvis) at its origin; repeat for several pushes"""
+
+
+def parse_terrain(text: str):
+    kind, *args = text.split(":")
+    try:
+        vals = [float(a) for a in args]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"terrain {text!r}: the values must be numbers") from None
+    if kind == "flat" and not vals:
+        return Flat()
+    if kind == "slope" and 1 <= len(vals) <= 3:
+        deg, az = (vals + [0.0])[:2]
+        start = vals[2] if len(vals) == 3 else None
+        return Slope(angle=math.radians(deg), direction=math.radians(az), start=start)
+    if kind == "pavement" and 1 <= len(vals) <= 3:
+        amp, wl, seed = (vals + [0.5, 0.0])[:3]
+        if seed != int(seed):
+            raise argparse.ArgumentTypeError(f"terrain {text!r}: the seed must be a whole number")
+        return Pavement(amplitude=amp, wavelength=wl, seed=int(seed))
+    if kind == "board" and len(vals) in (3, 5):
+        h, x, y, *size = vals
+        return Board(thickness=h, center=(x, y), size=tuple(size) if size else (0.3, 0.3))
+    raise argparse.ArgumentTypeError(f"terrain {text!r} not understood\n{TERRAIN_HELP}")
+
+
+def parse_push(text: str) -> Push:
+    parts = text.split(":")
+    if len(parts) not in (4, 5):
+        raise argparse.ArgumentTypeError(f"push {text!r}: need FORCE:AZIMUTH:START:DURATION[:LINK]")
+    try:
+        force, az, start, duration = (float(v) for v in parts[:4])
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"push {text!r}: the values must be numbers") from None
+    a = math.radians(az)
+    return Push(force=force, direction=(math.cos(a), math.sin(a), 0.0), start=start,
+                duration=duration, link=parts[4] if len(parts) == 5 else "BODY")
+
+
+def parse_group_values(items, what, cast=float):
+    """GROUP=VALUE items (sensor groups q, gyro, acc, ft_R, ft_L, ft) -> dict."""
+    out = {}
+    for item in items or ():
+        if "=" not in item:
+            raise argparse.ArgumentTypeError(f"--{what} {item!r}: need GROUP=VALUE")
+        g, v = item.split("=", 1)
+        if g not in GROUPS and g != "ft":
+            raise argparse.ArgumentTypeError(f"--{what} {item!r}: unknown sensor group {g!r}; "
+                                             f"one of {', '.join(GROUPS)}, ft")
+        out[g] = cast(v)
+    return out
+
+
+def parse_param(text: str):
+    if "=" not in text:
+        raise argparse.ArgumentTypeError(f"--param {text!r}: need NAME=VALUE")
+    name, value = text.split("=", 1)
+    low = value.lower()
+    if low in ("true", "false"):
+        return name, low == "true"
+    try:
+        v = float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--param {text!r}: the value must be a number, "
+                                         "true or false") from None
+    return name, int(v) if v.is_integer() and "." not in value and "e" not in low else v
+
+
+def _run_arguments(p: argparse.ArgumentParser):
+    g = p.add_argument_group("walking pattern")
+    g.add_argument("--scenario", choices=sorted(SCENARIOS), default="walk",
+                   help="walk: the paper's 0.265 m / 1.1 s walk; outdoor: 0.2 m / 1.2 s; "
+                        "turn90: a 90 degree clockwise turn while walking; stand; "
+                        "step_in_place (default walk)")
+    g.add_argument("--steps", type=int, help="number of steps (default: the scenario's)")
+    g.add_argument("--step-length", type=float, help="m (default: the scenario's)")
+    g.add_argument("--period", type=float, help="s per step (default: the scenario's)")
+    g.add_argument("--ds-ratio", type=float, help="share of double support in a step (default 0.2)")
+    g.add_argument("--zc", type=float, help="CoM height of the pattern, m (default 0.79: this "
+                                            "model's CoM is 0.846 m with straight legs)")
+    g = p.add_argument_group("stabilizer")
+    g.add_argument("--stabilizer", choices=("on", "off"), default="on",
+                   help="off: all four blocks disabled, the FMU passes the pattern through")
+    g.add_argument("--disable", nargs="+", choices=BLOCKS, default=(), metavar="BLOCK",
+                   help=f"switch blocks off with the stabilizer on: {', '.join(BLOCKS)}")
+    g.add_argument("--param", action="append", type=parse_param, default=[], metavar="NAME=VALUE",
+                   help="set an FMU parameter (names as in modelDescription.xml), repeatable")
+    g.add_argument("--fmu", type=Path, default=DEFAULT_FMU, help=f"default {DEFAULT_FMU}")
+    g = p.add_argument_group("plant")
+    g.add_argument("--terrain", type=parse_terrain, default=Flat(), help=TERRAIN_HELP)
+    g.add_argument("--push", action="append", type=parse_push, default=[], help=PUSH_HELP)
+    g.add_argument("--noise", nargs="+", metavar="GROUP=STD",
+                   help="white sensor noise, standard deviation per group (q rad, gyro rad/s, "
+                        "acc m/s^2, ft_R/ft_L/ft N and N.m)")
+    g.add_argument("--bias", nargs="+", metavar="GROUP=VALUE", help="constant sensor bias")
+    g.add_argument("--delay", nargs="+", metavar="GROUP=N", help="delay in 5 ms periods")
+    g.add_argument("--dropout", nargs="+", metavar="GROUP=P",
+                   help="probability that a sample is lost (the last one repeats)")
+    g.add_argument("--seed", type=int, default=0, help="seed of the sensor noise (default 0)")
+    g.add_argument("--mass-scale", type=float, default=1.0,
+                   help="scale the plant's link masses (the FMU keeps the nominal mass)")
+    g.add_argument("--solver-iterations", type=int,
+                   help="PyBullet solver iterations per 1 ms step (default 15)")
+    g = p.add_argument_group("output")
+    g.add_argument("--out", type=Path, default=Path("build/runs"), help="output folder")
+    g.add_argument("--name", default="trace", help="trace file name (default trace)")
+    g.add_argument("--snapshot", type=float, nargs="+", default=(), metavar="T",
+                   help="save a PNG of the robot at these times (s)")
+    g.add_argument("--gui", action="store_true", help="open the PyBullet window")
+    g.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def settings_from(args) -> RunSettings:
+    noise = parse_group_values(args.noise, "noise")
+    bias = parse_group_values(args.bias, "bias")
+    delay = parse_group_values(args.delay, "delay", int)
+    dropout = parse_group_values(args.dropout, "dropout")
+    sensor_model = (SensorModel(noise=noise or None, bias=bias or None, delay=delay or None,
+                                dropout=dropout or None, seed=args.seed)
+                    if (noise or bias or delay or dropout) else None)
+    return RunSettings(scenario=args.scenario, steps=args.steps, step_length=args.step_length,
+                       period=args.period, ds_ratio=args.ds_ratio, z_c=args.zc,
+                       stabilizer=args.stabilizer == "on", disable=tuple(args.disable),
+                       fmu_parameters=dict(args.param), terrain=args.terrain,
+                       pushes=list(args.push), sensor_model=sensor_model,
+                       mass_scale=args.mass_scale, solver_iterations=args.solver_iterations,
+                       gui=args.gui, progress=False if args.no_progress else None,
+                       snapshot_times=tuple(args.snapshot))
+
+
+def cmd_run(args) -> int:
+    if not args.fmu.exists():
+        print(f"error: {args.fmu} does not exist: build it with `make fmu`", file=sys.stderr)
+        return 2
+    result = run(settings_from(args), args.fmu, out_dir=args.out, name=args.name)
+    text = format_summary(result.summary)
+    print(text)
+    print(f"trace: {result.trace_path}")
+    return 0
+
+
+def cmd_demo(args) -> int:
+    from .demo import demo
+    return demo(args.fmu, args.out, steps=args.steps)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="python -m pybullet_host",
+        description="Co-simulate the HRP4CStabilizer FMU (fmpy) against the PyBullet HRP-4C "
+                    "plant: every 5 ms the plant's sensors and the walking pattern go into the "
+                    "FMU, its joint commands to the servos. Writes a trace (CSV of every FMU "
+                    "input and output and the simulator's ground truth, with a JSON sidecar).")
+    sub = parser.add_subparsers(dest="command", required=True)
+    p_run = sub.add_parser("run", help="one closed-loop run",
+                           formatter_class=argparse.RawTextHelpFormatter)
+    _run_arguments(p_run)
+    p_run.set_defaults(func=cmd_run)
+    p_demo = sub.add_parser("demo", help="the paper's walk with the stabilizer on: trace, "
+                                         "figures like the paper's Figs. 12-13, a snapshot and "
+                                         "a summary")
+    p_demo.add_argument("--fmu", type=Path, default=DEFAULT_FMU)
+    p_demo.add_argument("--out", type=Path, default=Path("build/demo"))
+    p_demo.add_argument("--steps", type=int, default=10)
+    p_demo.set_defaults(func=cmd_demo)
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except (ValueError, KeyError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
