@@ -61,6 +61,7 @@ CONTROL_DT = 0.005
 SOLE_LINKS = {"R": "R_SOLE_LINK", "L": "L_SOLE_LINK"}
 FT_JOINTS = {"R": "R_ANKLE_FT", "L": "L_ANKLE_FT"}
 IMU_LINK = "IMU_LINK"
+CHEST_LINK = "CHEST_Y_LINK"
 
 
 # --- rotations (docs/controller.md section 1: R = Rz(yaw) Ry(pitch) Rx(roll)) -------------
@@ -205,6 +206,7 @@ class GroundTruth:
     foot_contact, foot_load, foot_cop : per sole 'R'/'L': touching (any loaded point), the sum
                           of the normal forces (N), the centre of pressure (world, nan if none)
     sole_pos, sole_R    : per sole, the sole frame (F/T sensor frame) pose
+    chest_rpy           : (roll, pitch, yaw) of the chest link (CHEST_Y_LINK), world
     other_contact       : a link other than the soles touches the terrain
     q, dq, tau          : joint angles, velocities and servo torques (42, model order)
     """
@@ -225,6 +227,7 @@ class GroundTruth:
     foot_cop: dict
     sole_pos: dict
     sole_R: dict
+    chest_rpy: np.ndarray
     other_contact: bool
     q: np.ndarray
     dq: np.ndarray
@@ -240,6 +243,8 @@ class GroundTruth:
                 out[f"truth.{name}.{a}"] = float(v)
         for a, v in zip(("roll", "pitch", "yaw"), self.body_rpy):
             out[f"truth.body.{a}"] = float(v)
+        for a, v in zip(("roll", "pitch", "yaw"), self.chest_rpy):
+            out[f"truth.chest.{a}"] = float(v)
         out["truth.pelvis_tilt"] = self.pelvis_tilt
         for s in "RL":
             out[f"truth.contact.{s}"] = float(self.foot_contact[s])
@@ -345,6 +350,7 @@ class Plant:
         self._ft_idx = {s: by_name[j][0] for s, j in FT_JOINTS.items()}
         self._sole_idx = {s: link_index[n] for s, n in SOLE_LINKS.items()}
         self._imu_idx = link_index[IMU_LINK]
+        self._chest_idx = link_index[CHEST_LINK]
         # One getJointStates call reads encoders and both F/T sensors.
         self._state_idx = self._joint_idx + [self._ft_idx["R"], self._ft_idx["L"]]
         self._sole_box = soles
@@ -784,7 +790,8 @@ class Plant:
             body_rpy=rpy_from_matrix(R_B), body_vel=body_vel, body_omega=omega,
             pelvis_tilt=float(math.acos(max(-1.0, min(1.0, R_B[2, 2])))), zmp=zmp,
             contact_force=F, foot_contact={side: load[side] > 0 for side in "RL"}, foot_load=load,
-            foot_cop=cop, sole_pos=sole_pos, sole_R=sole_R, other_contact=other,
+            foot_cop=cop, sole_pos=sole_pos, sole_R=sole_R,
+            chest_rpy=rpy_from_matrix(_mat(lss[self._chest_idx][5])), other_contact=other,
             q=np.array([s[0] for s in states]), dq=np.array([s[1] for s in states]),
             tau=np.array([s[3] for s in states]))
 

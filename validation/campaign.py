@@ -1,0 +1,197 @@
+"""Many closed-loop runs, two at a time on this 2-core machine: batches and bisections.
+
+Every run is one `pybullet_host.master.run` in a worker process (PyBullet DIRECT clients are
+independent per process); a run is deterministic, so the results do not depend on the number
+of workers or their order. Traces are written only for the runs that ask for it."""
+from __future__ import annotations
+
+import math
+import multiprocessing
+import os
+import shlex
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from pybullet_host.master import BLOCKS, RunSettings, run
+
+
+@dataclass
+class Job:
+    """One run: its name (unique in a campaign), its settings, and whether to keep its trace
+    (written to <out_dir>/<name>.csv)."""
+    name: str
+    settings: RunSettings
+    keep_trace: bool = False
+
+
+@dataclass
+class Outcome:
+    name: str
+    summary: dict
+    trace_path: Path | None
+    command: str
+
+
+def command_line(s: RunSettings, name: str = "trace", out: str = "build/runs") -> str:
+    """The `python -m pybullet_host run` command that repeats a run (its settings as options)."""
+    from pybullet_host.terrain import Board, Flat, Pavement, Slope
+    args = ["python", "-m", "pybullet_host", "run", "--scenario", s.scenario]
+    for opt, v in (("--steps", s.steps), ("--step-length", s.step_length),
+                   ("--period", s.period), ("--ds-ratio", s.ds_ratio), ("--zc", s.z_c)):
+        if v is not None:
+            args += [opt, f"{v:g}"]
+    args += ["--stabilizer", "on" if s.stabilizer else "off"]
+    if s.disable:
+        args += ["--disable", *s.disable]
+    for k, v in s.fmu_parameters.items():
+        args += ["--param", f"{k}={str(v).lower() if isinstance(v, bool) else v}"]
+    t = s.terrain
+    if isinstance(t, Slope):
+        spec = f"slope:{math.degrees(t.angle):g}:{math.degrees(t.direction):g}"
+        if t.start is not None:
+            spec += f":{t.start:g}"
+        args += ["--terrain", spec]
+    elif isinstance(t, Pavement):
+        args += ["--terrain", f"pavement:{t.amplitude:g}:{t.wavelength:g}:{t.seed}"]
+    elif isinstance(t, Board):
+        args += ["--terrain", f"board:{t.thickness:g}:{t.center[0]:g}:{t.center[1]:g}:"
+                              f"{t.size[0]:g}:{t.size[1]:g}"]
+    elif t is not None and not isinstance(t, Flat):
+        args += ["--terrain", repr(t)]
+    for p in s.pushes:
+        az = math.degrees(math.atan2(p.direction[1], p.direction[0]))
+        args += ["--push", f"{p.force:g}:{az:g}:{p.start:g}:{p.duration:g}"
+                           + ("" if p.link == "BODY" else f":{p.link}")]
+    m = s.sensor_model
+    if m is not None:
+        for opt, val in (("--noise", m.noise), ("--bias", m.bias), ("--delay", m.delay),
+                         ("--dropout", m.dropout)):
+            if val:
+                items = val.items() if isinstance(val, dict) else [("q", val), ("gyro", val),
+                                                                   ("acc", val), ("ft", val)]
+                args += [opt, *[f"{g}={v}" for g, v in items]]
+        args += ["--seed", str(m.seed)]
+    if s.mass_scale != 1.0:
+        args += ["--mass-scale", f"{s.mass_scale:g}"]
+    if s.solver_iterations is not None:
+        args += ["--solver-iterations", str(s.solver_iterations)]
+    args += ["--out", out, "--name", name]
+    return shlex.join(args)
+
+
+def _work(fmu_path, out_dir, job: Job) -> Outcome:
+    settings = job.settings
+    settings.progress = False
+    result = run(settings, fmu_path, out_dir=out_dir if job.keep_trace else None, name=job.name)
+    return Outcome(job.name, result.summary, result.trace_path,
+                   command_line(settings, job.name, str(out_dir)))
+
+
+@dataclass
+class Bisection:
+    """Find the largest value in [lo, hi] for which `survives(summary)` holds, to `resolution`,
+    assuming survival is monotone in the value (it holds below some threshold). `make_job`
+    builds the run of a value. `lo` is assumed survivable and checked first."""
+    name: str
+    make_job: Callable[[float], Job]
+    lo: float
+    hi: float
+    resolution: float
+    survives: Callable[[dict], bool] = field(default=lambda s: not s["fell"])
+    trials: list = field(default_factory=list)   # (value, survived, summary)
+
+    def result(self) -> float | None:
+        ok = [v for v, s, _ in self.trials if s]
+        return max(ok) if ok else None
+
+
+class Campaign:
+    def __init__(self, fmu_path, out_dir, workers: int | None = None, progress: bool = True):
+        self.fmu_path = Path(fmu_path)
+        self.out_dir = Path(out_dir)
+        self.out_dir.mkdir(parents=True, exist_ok=True)
+        self.workers = workers or min(2, os.cpu_count() or 1)
+        self.progress = progress
+        self.runs = 0
+        self._pool = None
+
+    def __enter__(self):
+        self._pool = ProcessPoolExecutor(self.workers,
+                                         mp_context=multiprocessing.get_context("fork"))
+        return self
+
+    def __exit__(self, *exc):
+        self._pool.shutdown()
+        self._pool = None
+
+    def _bar(self, total, desc):
+        if not self.progress:
+            return None
+        from tqdm import tqdm
+        return tqdm(total=total, desc=desc, unit="run", leave=False)
+
+    def run(self, jobs: list[Job], desc: str = "runs") -> dict[str, Outcome]:
+        names = [j.name for j in jobs]
+        if len(set(names)) != len(names):
+            raise ValueError(f"duplicate job names in {names}")
+        bar = self._bar(len(jobs), desc)
+        futures = [self._pool.submit(_work, self.fmu_path, self.out_dir, j) for j in jobs]
+        out = {}
+        for f in futures:
+            o = f.result()
+            out[o.name] = o
+            self.runs += 1
+            if bar is not None:
+                bar.update(1)
+        if bar is not None:
+            bar.close()
+        return out
+
+    def bisect(self, searches: list[Bisection], desc: str = "bisections") -> list[Bisection]:
+        """Run all searches side by side: each round submits the next trial of every
+        unfinished search, so the workers stay busy."""
+        state = {}
+        for b in searches:
+            state[b.name] = [b.lo, b.hi, "check_lo"]
+        total = sum(2 + max(0, math.ceil(math.log2(max((b.hi - b.lo) / b.resolution, 1.0))))
+                    for b in searches)
+        bar = self._bar(total, desc)
+        while True:
+            pending = []
+            for b in searches:
+                lo, hi, phase = state[b.name]
+                if phase == "done":
+                    continue
+                value = lo if phase == "check_lo" else (hi if phase == "check_hi" else 0.5 * (lo + hi))
+                job = b.make_job(value)
+                pending.append((b, value, self._pool.submit(_work, self.fmu_path, self.out_dir, job)))
+            if not pending:
+                break
+            for b, value, f in pending:
+                o = f.result()
+                ok = bool(b.survives(o.summary))
+                b.trials.append((value, ok, o.summary))
+                self.runs += 1
+                if bar is not None:
+                    bar.update(1)
+                lo, hi, phase = state[b.name]
+                if phase == "check_lo":
+                    state[b.name] = [lo, hi, "check_hi" if ok else "done"]
+                elif phase == "check_hi":
+                    state[b.name] = [lo, hi, "done" if ok else "bisect"]
+                else:
+                    lo, hi = (value, hi) if ok else (lo, value)
+                    state[b.name] = [lo, hi, "done" if hi - lo <= b.resolution + 1e-12 else "bisect"]
+        if bar is not None:
+            bar.close()
+        return searches
+
+
+def stabilizer_settings(on: bool, **kw) -> RunSettings:
+    return RunSettings(stabilizer=on, progress=False, **kw)
+
+
+__all__ = ["BLOCKS", "Bisection", "Campaign", "Job", "Outcome", "command_line",
+           "stabilizer_settings"]
