@@ -62,6 +62,7 @@ SOLE_LINKS = {"R": "R_SOLE_LINK", "L": "L_SOLE_LINK"}
 FT_JOINTS = {"R": "R_ANKLE_FT", "L": "L_ANKLE_FT"}
 IMU_LINK = "IMU_LINK"
 CHEST_LINK = "CHEST_Y_LINK"
+BASE_LINK = "BODY"
 
 
 # --- rotations (docs/controller.md section 1: R = Rz(yaw) Ry(pitch) Rx(roll)) -------------
@@ -85,6 +86,23 @@ def matrix_from_rpy(rpy) -> np.ndarray:
 def _cross(a, b) -> np.ndarray:
     """Cross product of two 3-vectors (np.cross costs 10 us a call)."""
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def rotation_vector(R: np.ndarray) -> np.ndarray:
+    """Axis times angle of the rotation R (the matrix logarithm), accurate near 0 and pi."""
+    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    s = 0.5 * np.linalg.norm(w)                   # sin(angle)
+    c = 0.5 * (np.trace(R) - 1.0)                 # cos(angle)
+    angle = math.atan2(s, c)
+    if s < 1e-9:
+        if c > 0.0:
+            return 0.5 * w                        # small angle: log(R) = (R - R^T) / 2
+        # angle pi: the axis from the symmetric part
+        axis = np.sqrt(np.maximum((np.diag(R) + 1.0) / 2.0, 0.0))
+        k = int(np.argmax(axis))
+        axis = (R[:, k] + np.eye(3)[:, k]) / (2.0 * axis[k])
+        return angle * axis / np.linalg.norm(axis)
+    return angle / (2.0 * s) * w
 
 
 def _mat(quat) -> np.ndarray:
@@ -350,6 +368,14 @@ class Plant:
         self._ft_idx = {s: by_name[j][0] for s, j in FT_JOINTS.items()}
         self._sole_idx = {s: link_index[n] for s, n in SOLE_LINKS.items()}
         self._imu_idx = link_index[IMU_LINK]
+        # The IMU's mounting on the BODY (its fixed joint), in the BODY URDF frame, from the
+        # model file (PyBullet's joint frames are relative to the parent's inertial frame).
+        from robot_model import load_model
+        mount = [j for j in load_model(self.urdf_path).joints.values() if j.child == IMU_LINK]
+        if len(mount) != 1 or mount[0].type != "fixed" or mount[0].parent != BASE_LINK:
+            raise ValueError(f"{IMU_LINK} must be fixed to {BASE_LINK} in {self.urdf_path}")
+        self._imu_mount_p = np.array(mount[0].origin_xyz, float)
+        self._imu_mount_R = matrix_from_rpy(mount[0].origin_rpy)
         self._chest_idx = link_index[CHEST_LINK]
         # One getJointStates call reads encoders and both F/T sensors.
         self._state_idx = self._joint_idx + [self._ft_idx["R"], self._ft_idx["L"]]
@@ -429,8 +455,9 @@ class Plant:
                                     physicsClientId=self.cid)
         # The accelerometer differentiates the IMU velocity over each step: start from now.
         # The acceleration before the first step is unknown: 0 (at rest, or a uniform motion).
-        self._imu_R, _, self._imu_v, self._imu_omega = self._imu_state()
+        self._imu_R, _, self._imu_v, omega = self._imu_state()
         self._imu_acc = np.zeros(3)
+        self._imu_gyro = self._imu_R.T @ omega
         self._sensor_cache = None
         self._truth_cache = None
         if self.sensor_model is not None:
@@ -643,7 +670,12 @@ class Plant:
         # Accelerometer: the mean acceleration of the IMU over this period.
         R_imu, _, v_imu, omega = self._imu_state()
         self._imu_acc = (v_imu - self._imu_v) / (n * self.physics_dt)
-        self._imu_v, self._imu_R, self._imu_omega = v_imu, R_imu, omega
+        # Gyro: the mean body rate over the period, the rotation from the last sample to this
+        # one over the period. A real gyro low-pass filters before sampling; sampling the
+        # instantaneous rate would alias the soles' 50 Hz vibration into a rate bias that
+        # integrates into an attitude drift (measured: 0.6 mrad/s in pitch while walking).
+        self._imu_gyro = rotation_vector(self._imu_R.T @ R_imu) / (n * self.physics_dt)
+        self._imu_v, self._imu_R = v_imu, R_imu
         self._sensor_cache = None
 
     def _link_frame(self, link: int):
@@ -673,13 +705,19 @@ class Plant:
     # --- sensors ----------------------------------------------------------------------------
 
     def _imu_state(self):
-        ls = p.getLinkState(self.robot, self._imu_idx, computeLinkVelocity=1,
-                            computeForwardKinematics=1, physicsClientId=self.cid)
-        R = _mat(ls[5])
-        omega = np.array(ls[7])
-        # Velocity of the IMU origin (the link velocity PyBullet gives is its CoM's).
-        v = np.array(ls[6]) + _cross(omega, np.array(ls[4]) - np.array(ls[0]))
-        return R, np.array(ls[4]), v, omega
+        """(R, position, velocity of the origin, angular velocity) of the IMU frame, world.
+        From the base state, which PyBullet keeps in double precision (getLinkState's URDF
+        frame is rounded to single precision: 1e-7 rad, i.e. 2e-5 rad/s once differentiated),
+        and the IMU's fixed mounting on the BODY."""
+        cid, rob = self.cid, self.robot
+        c, qc = p.getBasePositionAndOrientation(rob, physicsClientId=cid)
+        vc, wc = p.getBaseVelocity(rob, physicsClientId=cid)
+        R_B = _mat(qc) @ self._base_Ri.T
+        omega = np.array(wc)
+        r = R_B @ (self._imu_mount_p - self._base_c)     # from the base CoM to the IMU origin
+        p_imu = np.array(c) + r
+        v_imu = np.array(vc) + _cross(omega, r)
+        return R_B @ self._imu_mount_R, p_imu, v_imu, omega
 
     def ideal_sensors(self) -> SensorReading:
         """The sensors without imperfections (the sensor model is not applied)."""
@@ -694,7 +732,7 @@ class Plant:
             # (checked against getContactPoints); the 10 g sole link's weight is inside it.
             ft[side] = -np.concatenate([Rf @ r[:3], Rf @ r[3:]])
         R_imu = self._imu_R
-        gyro = R_imu.T @ self._imu_omega
+        gyro = self._imu_gyro
         acc = R_imu.T @ (self._imu_acc - np.array([0.0, 0.0, -self.gravity]))
         return SensorReading(t=self.time, q=q, gyro=gyro, acc=acc, ft_R=ft["R"], ft_L=ft["L"])
 

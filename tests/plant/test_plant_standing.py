@@ -3,6 +3,7 @@ import numpy as np
 import pybullet as p
 
 from plant_helpers import G, contact_wrench_on_link, link_frame, zmp_from_ft
+from pybullet_host.plant import rotation_vector
 
 
 def test_standing_two_seconds_sensors_agree_with_truth(plant):
@@ -11,6 +12,7 @@ def test_standing_two_seconds_sensors_agree_with_truth(plant):
     sole_mass = {s: p.getDynamicsInfo(plant.robot, plant._sole_idx[s], physicsClientId=plant.cid)[0]
                  for s in "RL"}
     worst = {"zmp": 0.0, "acc": 0.0, "gyro": 0.0, "cop": 0.0}
+    R_prev = plant.ground_truth().body_R
     for k in range(400):  # 2 s
         plant.step(q)
         r = plant.read_sensors()
@@ -28,8 +30,11 @@ def test_standing_two_seconds_sensors_agree_with_truth(plant):
 
         # Standing still, the accelerometer reads gravity in the body frame, +g on z upright.
         worst["acc"] = max(worst["acc"], np.abs(r.acc - gt.body_R.T @ [0, 0, G]).max())
-        # The gyro is the pelvis angular velocity in the body frame.
-        worst["gyro"] = max(worst["gyro"], np.abs(r.gyro - gt.body_R.T @ gt.body_omega).max())
+        # The gyro is the pelvis's mean angular velocity over the period, body frame: the
+        # rotation from the last sample's attitude to this one's over the 5 ms.
+        mean_rate = rotation_vector(R_prev.T @ gt.body_R) / plant.control_dt
+        worst["gyro"] = max(worst["gyro"], np.abs(r.gyro - mean_rate).max())
+        R_prev = gt.body_R
 
         if k % 40 == 0:
             # Each foot's CoP from its moments (sole frame) matches its contact points.
