@@ -146,7 +146,10 @@ void controller_tick(ControllerState *s, RealVariables *r, IntegerVariables *iv,
         foot_torque_damping_reset(&s->foot);
 
     if (b->enable_force_diff)
-        foot_force_difference_update(&s->force_diff, dist.f_z, fz, contact[0] && contact[1],
+        /* In the pattern's double support, also while a foot that should be down is still in
+         * the air: the force error then lengthens that leg until it carries its share (a late
+         * touchdown would otherwise leave the ZMP on the other foot). */
+        foot_force_difference_update(&s->force_diff, dist.f_z, fz, phase == PHASE_DS,
                                      r->force_diff_D, r->force_diff_T, dt, r->force_diff_max_z);
     else
         foot_force_difference_reset(&s->force_diff);

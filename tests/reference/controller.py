@@ -24,7 +24,7 @@ from .attitude_estimator import AttitudeEstimator
 from .chest_posture import ChestPosture
 from .foot_force_difference import FootForceDifference
 from .foot_torque_damping import FootTorqueDamping
-from .ground_frame import NONE, ground_frame_from_soles, support_phase
+from .ground_frame import DS, NONE, ground_frame_from_soles, support_phase
 from .lipm_tracking import LipmGains, preliminary_zmp, third_pole, tracking_zmp
 from .measurement import ComVelocity, measured_zmp
 from .rotation import rpy
@@ -250,7 +250,7 @@ class ReferenceController:
 
         # 2.9 foot force difference
         if P["enable.force_diff"]:
-            self.force_diff.update(dist.f_z, fz, contact[0] and contact[1], P["force_diff.D"],
+            self.force_diff.update(dist.f_z, fz, phase == DS, P["force_diff.D"],
                                    P["force_diff.T"], dt, P["force_diff.max_z"])
         else:
             self.force_diff.reset()
