@@ -1,16 +1,21 @@
 """The FMU compiled from its own sources/ by fmpy (CMake) behaves like the shipped binary."""
+import os
 import shutil
+import sys
 import zipfile
+from pathlib import Path
 
-import pytest
 from fmpy.build import build_platform_binary
 
 from fmu_harness import Fmu, initialize, run, standing_inputs
 
 
-@pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake is not installed")
 def test_binary_rebuilt_from_sources_gives_the_same_outputs(fmu_file, fmu, tmp_path,
-                                                           model_description):
+                                                           model_description, monkeypatch):
+    # fmpy runs `cmake` from PATH; fmpy depends on the PyPI cmake, installed next to this
+    # Python, so a machine without a system cmake runs this test too.
+    monkeypatch.setenv("PATH", str(Path(sys.executable).parent) + os.pathsep + os.environ["PATH"])
+    assert shutil.which("cmake"), "cmake (a dependency of fmpy) is not installed in the venv"
     unzipdir = tmp_path / "source_fmu"
     with zipfile.ZipFile(fmu_file) as zf:
         zf.extractall(unzipdir)

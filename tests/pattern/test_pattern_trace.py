@@ -119,15 +119,13 @@ def test_fmpy_input_sets_every_row_exactly(patterns, written, tmp_path):
             tuple(int(c) for c in pattern.contact[k])
 
 
-def test_simulate_with_the_real_fmu(patterns, written):
+def test_simulate_with_the_real_fmu(patterns, written, fmu_path):
     """`fmpy simulate` with the built FMU (make fmu) and the trace as its input: with the four
     stabilizer blocks off, cmd.q is ref.q exactly (docs/controller.md §2.11), the FMU's pattern
     CoM (its own FK of ref.*) is the planned CoM within the stated residual, and its support
     phase is the pattern's. fmpy applies row k at t_k before doStep(t_k, dt), whose tick runs at
     t_{k+1}: the output at t_{k+1} belongs to row k (one sample of lag, fmpy's)."""
-    fmu = ROOT / "build" / "HRP4CStabilizer.fmu"
-    if not fmu.exists():
-        pytest.skip("build/HRP4CStabilizer.fmu is not built (make fmu)")
+    fmu = fmu_path
     pattern = patterns["paper_walk"]
     off = {f"enable.{block}": False for block in ("lipm", "chest", "foot_damping", "force_diff")}
     joints = [f"cmd.q.{j}" for j in pattern.joint_names]
