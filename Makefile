@@ -71,7 +71,9 @@ demo: $(FMU)
 test: $(FMU) $(CONTROLLER_LIB)
 	$(PY) -m pytest -q tests
 
-bench: $(FMU) $(CONTROLLER_LIB)
+# The FMU brings the venv and build/generated/ with it; the bench compiles its own C programs
+# (and the timed copy of the tick) into build/bench/ at run time, so nothing else is needed.
+bench: $(FMU)
 	$(PY) -m bench --fmu $(FMU) --out $(BUILD)/bench
 
 validate: $(FMU) $(CONTROLLER_LIB)
