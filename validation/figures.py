@@ -104,3 +104,101 @@ def realized_figure(trace: dict, pattern, path, title="Realized walk (as the pap
         ax.legend(loc="upper left", fontsize=8, ncol=2)
     fig.tight_layout()
     return _save(fig, path)
+
+
+def fig9_step_response(responses: dict, path, window: float = 3.0,
+                       title="Step response of the controlled robot (as the paper's Fig. 9)"):
+    """Fig. 9: per axis (columns), the CoM and ZMP responses to the p_aux step, the plant
+    (the simulator's ground truth, bold CoM, red ZMP) against the model of eq. 22-23 with the
+    identified T_p (thin CoM, broken red ZMP); below, the CoM speed, plant (bold) and model
+    (thin). `responses` is validation.step_response.analyse's result: {axis: {"truth": Response,
+    "fit": Fit, ...}}, responses in m and m/s."""
+    axes_names = [a for a in ("x", "y") if a in responses]
+    fig, grid = plt.subplots(2, len(axes_names), figsize=(6 * len(axes_names), 7),
+                             squeeze=False, sharex=True)
+    fig.suptitle(title)
+    for j, axis in enumerate(axes_names):
+        r, f = responses[axis]["truth"], responses[axis]["fit"]
+        keep = r.tau <= window + 1e-9
+        tau, out = r.tau[keep], f.output[keep]
+        top, low = grid[0, j], grid[1, j]
+        top.plot(tau, 1000 * r.com[keep], lw=2.0, label="CoM, plant", **COM_STYLE)
+        top.plot(tau, 1000 * r.zmp[keep], lw=1.5, label="ZMP, plant", **ZMP_STYLE)
+        top.plot(tau, 1000 * out[:, 0], lw=0.8, color="0.4", label="CoM, model")
+        top.plot(tau, 1000 * out[:, 2], lw=1.0, ls="--", color="tab:red", label="ZMP, model")
+        fd = responses[axis].get("fit_damp")
+        if fd is not None:
+            od = fd.output[keep]
+            top.plot(tau, 1000 * od[:, 0], lw=0.8, ls=":", color="tab:blue",
+                     label="CoM, damping-law model")
+            top.plot(tau, 1000 * od[:, 2], lw=0.8, ls=":", color="tab:purple",
+                     label="ZMP, damping-law model")
+        top.axhline(0.0, color="0.8", lw=0.5)
+        top.set(ylabel=f"{axis} [mm]",
+                title=f"{'sagittal' if axis == 'x' else 'lateral'} {axis}: model T_p = "
+                      f"{1000 * f.params['T_p']:.1f} ms, z_c = {f.params['z_c']:.2f} m")
+        top.legend(loc="best", fontsize=8)
+        low.plot(tau, 1000 * r.com_vel[keep], lw=2.0, label="CoM speed, plant", **COM_STYLE)
+        low.plot(tau, 1000 * out[:, 1], lw=0.8, color="0.4", label="CoM speed, model")
+        if fd is not None:
+            low.plot(tau, 1000 * od[:, 1], lw=0.8, ls=":", color="tab:blue",
+                     label="CoM speed, damping-law model")
+        low.axhline(0.0, color="0.8", lw=0.5)
+        low.set(xlabel="time after the step [s]", ylabel=f"d{axis}/dt [mm/s]")
+        low.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def fig15_turn_topview(trace: dict, pattern, path,
+                       title="CoM and ZMP while turning 90 degrees (as the paper's Fig. 15)"):
+    """Fig. 15: top view of the turn with the footprints; left the pattern's CoM (bold black)
+    and ZMP (red), right the realized ones (the simulator's ground truth); arrows along the
+    CoM show the direction of motion."""
+    t = trace["time"]
+    pc, pz = _pattern_columns(pattern, t)
+    fig, (ax_p, ax_r) = plt.subplots(1, 2, figsize=(12, 6))
+    fig.suptitle(title)
+    for ax, com, zmp, name in ((ax_p, pc[:, :2], pz, "pattern"),
+                               (ax_r, np.stack([trace["truth.com.x"], trace["truth.com.y"]], 1),
+                                np.stack([trace["truth.zmp.x"], trace["truth.zmp.y"]], 1),
+                                "realized (stabilizer on)")):
+        draw_footprints(ax, pattern.footsteps)
+        ax.plot(com[:, 0], com[:, 1], lw=2.0, label="CoM", **COM_STYLE)
+        ax.plot(zmp[:, 0], zmp[:, 1], lw=0.8, label="ZMP", **ZMP_STYLE)
+        n = len(com)
+        for i in np.linspace(0, n - 2, 8).astype(int)[1:-1]:
+            j = min(i + 20, n - 1)
+            if np.hypot(*(com[j] - com[i])) > 1e-3:
+                ax.annotate("", xy=com[j], xytext=com[i],
+                            arrowprops=dict(arrowstyle="->", color="black", lw=1.2))
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set(xlabel="x [m]", ylabel="y [m]", title=name)
+        ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def fig16_posture(trace: dict, path, title="Posture while turning 90 degrees "
+                                           "(as the paper's Fig. 16)"):
+    """Fig. 16: roll, pitch and yaw (deg) of the chest (realized bold, pattern thin) and of
+    the pelvis (realized dashed bold, pattern dashed thin). The pattern's chest has the
+    pelvis's attitude (the pattern's chest joints are 0), so both pattern lines are the
+    pattern's pelvis attitude ref.base.*; realized: truth.chest.* and truth.body.*."""
+    t = trace["time"]
+    fig, axes = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
+    fig.suptitle(title)
+    for ax, a in zip(axes, ("roll", "pitch", "yaw")):
+        ref = trace[f"ref.base.{a}"]
+        chest, pelvis = trace[f"truth.chest.{a}"], trace[f"truth.body.{a}"]
+        if a == "yaw":
+            ref, chest, pelvis = np.unwrap(ref), np.unwrap(chest), np.unwrap(pelvis)
+        ax.plot(t, np.degrees(chest), lw=2.0, color="black", label="chest, realized")
+        ax.plot(t, np.degrees(ref), lw=0.8, color="black", label="chest, pattern")
+        ax.plot(t, np.degrees(pelvis), lw=2.0, ls="--", color="tab:blue", label="pelvis, realized")
+        ax.plot(t, np.degrees(ref), lw=0.8, ls="--", color="tab:blue", label="pelvis, pattern")
+        ax.set(ylabel=f"{a} [deg]")
+        ax.legend(loc="best", fontsize=8, ncol=2)
+    axes[-1].set(xlabel="time [s]")
+    fig.tight_layout()
+    return _save(fig, path)
