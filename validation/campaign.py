@@ -132,6 +132,12 @@ class Campaign:
         from tqdm import tqdm
         return tqdm(total=total, desc=desc, unit="run", leave=False)
 
+    def submit(self, fn, *args):
+        """Run fn(*args) in the campaign's worker pool (for runs a Job cannot describe, such as
+        timed parameter changes); counts as one run. Returns the future."""
+        self.runs += 1
+        return self._pool.submit(fn, *args)
+
     def run(self, jobs: list[Job], desc: str = "runs") -> dict[str, Outcome]:
         names = [j.name for j in jobs]
         if len(set(names)) != len(names):

@@ -331,7 +331,7 @@ def _submit(ctx, name, settings, schedule, keep_trace=True):
     """One run of this section in the campaign's worker pool (the campaign's own jobs cannot
     carry timed parameter changes, so the section submits its worker function to the same
     pool: the two-runs-at-a-time budget is shared)."""
-    return ctx.campaign._pool.submit(_work, ctx.fmu_path, ctx.campaign.out_dir, name, settings,
+    return ctx.campaign.submit(_work, ctx.fmu_path, ctx.campaign.out_dir, name, settings,
                                      schedule, keep_trace)
 
 
@@ -402,7 +402,6 @@ def run(ctx):
         for key in ("base", "x")}
     runs = {key: f.result() for key, f in futures.items()}
     diag_runs = {key: f.result() for key, f in diag_futures.items()}
-    ctx.campaign.runs += len(runs) + len(diag_runs)
     t = runs["base"]["columns"]["time"]
     dt = float(t[1] - t[0])
     z_c = runs["base"]["pattern_z_c"]
