@@ -102,7 +102,8 @@ def _run_arguments(p: argparse.ArgumentParser):
     g.add_argument("--scenario", choices=sorted(SCENARIOS), default="walk",
                    help="walk: the paper's 0.265 m / 1.1 s walk; outdoor: 0.2 m / 1.2 s; "
                         "turn90: a 90 degree clockwise turn while walking; stand; "
-                        "step_in_place (default walk)")
+                        "step_in_place (default walk); the pattern generator's names "
+                        "paper_walk and outdoor_walk are accepted as well")
     g.add_argument("--steps", type=int, help="number of steps (default: the scenario's)")
     g.add_argument("--step-length", type=float, help="m (default: the scenario's)")
     g.add_argument("--period", type=float, help="s per step (default: the scenario's)")

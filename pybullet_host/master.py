@@ -32,6 +32,8 @@ from .trace import TraceRecorder
 BLOCKS = ("lipm", "chest", "foot_damping", "force_diff")
 SCENARIOS = {"walk": "paper_walk", "outdoor": "outdoor_walk", "turn90": "turn90",
              "stand": "stand", "step_in_place": "step_in_place"}
+# The pattern generator's own names are accepted too (`python -m walking_pattern --scenario`).
+SCENARIOS.update({name: name for name in list(SCENARIOS.values())})
 # Phases of the loop, timed for the summary and `make bench`.
 TIMED = ("sensors", "fmu_set", "fmu_step", "fmu_get", "physics", "truth", "record")
 
