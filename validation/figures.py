@@ -150,6 +150,58 @@ def fig9_step_response(responses: dict, path, window: float = 3.0,
     return _save(fig, path)
 
 
+# --- outdoor walk (Fig. 18), written for validation/outdoor.py --------------------------------
+
+def fig18_outdoor(traces: dict, path, slope_start: float | None = None,
+                  slope_deg: float | None = None,
+                  title="Outdoor walk (as the paper's Fig. 18)"):
+    """Fig. 18 for each terrain of the outdoor section: (a) the sagittal CoM and ZMP (ground
+    truth) against time with the stabilizer on (bold) and off (thin), the pattern (grey);
+    (b) the foot pitch control angle of eq. 17 (ctrl.foot.{R,L}.pitch) with the stabilizer on.
+    `traces` maps (terrain name, stabilizer on) -> (trace dict, pattern)."""
+    names = list(dict.fromkeys(k[0] for k in traces))
+    fig, axes = plt.subplots(len(names), 2, figsize=(13, 4.2 * len(names)), squeeze=False)
+    fig.suptitle(title)
+    for row, name in zip(axes, names):
+        a, b = row
+        for on, lw, alpha in ((True, 1.6, 1.0), (False, 0.8, 0.7)):
+            if (name, on) not in traces:
+                continue
+            tr, pattern = traces[(name, on)]
+            t = tr["time"]
+            tag = "on" if on else "off"
+            if on:
+                pc, pz = _pattern_columns(pattern, t)
+                a.plot(t, pc[:, 0], lw=0.6, color="0.6", label="CoM pattern")
+                a.plot(t, pz[:, 0], lw=0.6, color="tab:pink", label="ZMP pattern")
+            a.plot(t, tr["truth.com.x"], lw=lw, alpha=alpha, color="black",
+                   ls="-" if on else "--", label=f"CoM ({tag})")
+            a.plot(t, tr["truth.zmp.x"], lw=lw * 0.7, alpha=alpha, color="tab:red",
+                   ls="-" if on else "--", label=f"ZMP ({tag})")
+            if on:
+                for side, color in (("R", "tab:blue"), ("L", "tab:green")):
+                    b.plot(t, np.degrees(tr[f"ctrl.foot.{side}.pitch"]), lw=1.0, color=color,
+                           label=f"{side} foot pitch control")
+                if name == "slope" and slope_start is not None:
+                    cross = np.nonzero(tr["truth.com.x"] >= slope_start)[0]
+                    if len(cross):
+                        for ax in (a, b):
+                            ax.axvline(t[cross[0]], color="0.3", lw=0.8, ls=":")
+                        a.text(t[cross[0]], a.get_ylim()[0], " CoM over slope start",
+                               fontsize=7, va="bottom")
+                    if slope_deg is not None:
+                        b.axhline(-slope_deg, color="0.5", lw=0.6, ls="--")
+                        b.axhline(slope_deg, color="0.5", lw=0.6, ls="--")
+        a.set(xlabel="time [s]", ylabel="x [m]",
+              title=f"(a) {name}: CoM and ZMP in the walking direction")
+        a.legend(loc="upper left", fontsize=7, ncol=2)
+        b.set(xlabel="time [s]", ylabel="angle [deg]",
+              title=f"(b) {name}: foot pitch control (eq. 17), stabilizer on")
+        b.legend(loc="upper left", fontsize=7)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
 def fig15_turn_topview(trace: dict, pattern, path,
                        title="CoM and ZMP while turning 90 degrees (as the paper's Fig. 15)"):
     """Fig. 15: top view of the turn with the footprints; left the pattern's CoM (bold black)

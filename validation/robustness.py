@@ -1,0 +1,106 @@
+"""Robustness: the paper's walk (0.265 m / 1.1 s) on flat ground with imperfect sensors and a
+wrong mass model: white sensor noise, IMU bias, F/T sample dropouts (RunSettings.sensor_model,
+seeded) and plant masses scaled against the FMU's nominal model (mass_scale), against the
+nominal run."""
+from __future__ import annotations
+
+import math
+
+from pybullet_host.sensors import SensorModel
+
+from . import outdoor as od
+from .report import Context, Section, md_table
+from .campaign import Job
+
+STEPS = 10
+QUICK_STEPS = 4
+SEED = 0
+# (key, label, sensor model, mass scale)
+CASES = [
+    ("nominal", "nominal", None, 1.0),
+    ("noise", "sensor noise: encoders 1e-4 rad, gyro 0.005 rad/s, acc 0.05 m/s^2, "
+              "F/T 1 N / 1 N m (1 sigma)",
+     SensorModel(noise={"q": 1e-4, "gyro": 0.005, "acc": 0.05, "ft": 1.0}, seed=SEED), 1.0),
+    ("imu_bias", "IMU bias: gyro 0.005 rad/s, acc 0.1 m/s^2 on each axis",
+     SensorModel(bias={"gyro": 0.005, "acc": 0.1}, seed=SEED), 1.0),
+    ("ft_dropout", "F/T dropout: 20 % of the samples lost (last value held)",
+     SensorModel(dropout={"ft": 0.2}, seed=SEED), 1.0),
+    ("mass_light", "plant mass -10 % (FMU keeps the nominal mass)", None, 0.9),
+    ("mass_heavy", "plant mass +10 %", None, 1.1),
+]
+QUICK_CASES = ("nominal", "noise", "mass_heavy")
+
+
+def run(ctx: Context) -> Section:
+    quick = ctx.quick
+    steps = QUICK_STEPS if quick else STEPS
+    cases = [c for c in CASES if not quick or c[0] in QUICK_CASES]
+    jobs = [Job(f"robustness_{key}", od.walk_settings(True, None, steps, scenario="walk",
+                                                      sensor_model=sm, mass_scale=ms))
+            for key, _, sm, ms in cases]
+    outs = od.run_jobs(ctx, jobs, "robustness")
+    nominal = outs["robustness_nominal"].summary
+    rows, metrics, cmds = [], {}, []
+    for (key, label, _, _), job in zip(cases, jobs):
+        o = outs[job.name]
+        s = o.summary
+        z, c = s.get("rms_zmp_error_mm") or {}, s.get("rms_com_error_mm") or {}
+        zn = nominal.get("rms_zmp_error_mm") or {}
+        rows.append([label, f"{s['steps_completed']}/{s['steps_planned']}", od.fell_text(s),
+                     z.get("x", math.nan), z.get("y", math.nan), c.get("x", math.nan),
+                     c.get("y", math.nan),
+                     (z.get("x", math.nan) - zn.get("x", math.nan)) if key != "nominal" else 0.0])
+        metrics[key] = {"steps_completed": s["steps_completed"],
+                        "steps_planned": s["steps_planned"], "fell": s["fell"],
+                        "fall_time": s["fall_time"], "rms_zmp_error_mm": z,
+                        "rms_com_error_mm": c, "max_com_error_mm": s.get("max_com_error_mm"),
+                        "command": o.command}
+        cmds.append(f"- {key}: `{o.command}`")
+    walked = [k for k in metrics if od.walked_all({**metrics[k], "steps_planned": steps})]
+    failed = [k for k in metrics if k not in walked]
+    findings = []
+    if failed:
+        for k in failed:
+            v = metrics[k]
+            findings.append(f"- {k}: {v['steps_completed']} of {steps} steps"
+                            + (f", falls at {v['fall_time']:.2f} s" if v["fell"] else "") + ".")
+    if "imu_bias" in failed:
+        findings.append("- IMU bias: the pelvis attitude estimate (Kalman filter of the gyro and "
+                        "the accelerometer, II-C) is offset by about acc bias / g = 0.01 rad "
+                        "plus what the gyro bias leaves; the chest posture control and the "
+                        "ground frame of the CoM and ZMP act on that estimate. The run does "
+                        "not separate the two biases.")
+    if walked:
+        findings.append(f"- Walk all {steps} steps: {', '.join(walked)}.")
+    for k in walked:
+        if k == "nominal":
+            continue
+        v, n = metrics[k], metrics["nominal"]
+        dz = v["rms_zmp_error_mm"].get("x", math.nan) - n["rms_zmp_error_mm"].get("x", math.nan)
+        dc = v["rms_com_error_mm"].get("y", math.nan) - n["rms_com_error_mm"].get("y", math.nan)
+        findings.append(f"- {k}: ZMP RMS x {dz:+.1f} mm, CoM RMS y {dc:+.1f} mm against the "
+                        f"nominal run.")
+    main = [(f"robustness, walk {steps} steps: steps walked ("
+             + " / ".join(k for k, *_ in cases) + ")",
+             " / ".join(str(metrics[k]["steps_completed"]) for k, *_ in cases),
+             "nominal walks")]
+    md = f"""
+The paper's walk (scenario `walk`: {steps} steps of 0.265 m at 1.1 s) on flat ground,
+stabilizer on, with one imperfection at a time. Sensor noise, bias and dropout by
+`SensorModel` (seed {SEED}: the same noise sequence in every run); mass error by scaling every
+link's mass and inertia of the plant while the FMU keeps the model file's figures. RMS errors:
+ground truth against the pattern, up to the fall; the last column is the ZMP RMS x against the
+nominal row.
+
+{md_table(["condition", "steps", "fell", "ZMP RMS x [mm]", "ZMP RMS y [mm]", "CoM RMS x [mm]",
+           "CoM RMS y [mm]", "ZMP RMS x vs nominal [mm]"], rows)}
+
+Commands:
+
+""" + "\n".join(cmds) + """
+
+**Findings.**
+
+""" + "\n".join(findings) + "\n"
+    return Section(title="Robustness: sensor imperfections and mass error", markdown=md,
+                   metrics=metrics, main_table=main)
