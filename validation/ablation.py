@@ -55,7 +55,7 @@ def run(ctx: Context) -> Section:
             tag = "off" if not on else ("on" if not disable else "no_" + "_".join(disable))
             jobs.append(Job(f"ablation_{tname}_{tag}",
                             od.walk_settings(on, terr, steps, disable=disable)))
-    outs = od.run_jobs(ctx, jobs, "ablation")
+    outs = ctx.campaign.run(jobs, "ablation")
     table, metrics, cmds = [], {}, []
     i = 0
     for tname, tlabel, _ in terrains:

@@ -5,6 +5,8 @@ independent per process); a run is deterministic, so the results do not depend o
 of workers or their order. Traces are written only for the runs that ask for it."""
 from __future__ import annotations
 
+import dataclasses
+import json
 import math
 import multiprocessing
 import os
@@ -101,13 +103,27 @@ class Bisection:
     resolution: float
     survives: Callable[[dict], bool] = field(default=lambda s: not s["fell"])
     trials: list = field(default_factory=list)   # (value, survived, summary)
+    commands: dict = field(default_factory=dict)  # value -> the command that repeats its trial
 
     def result(self) -> float | None:
         ok = [v for v, s, _ in self.trials if s]
         return max(ok) if ok else None
 
 
+def settings_key(s: RunSettings) -> str:
+    """Runs with equal keys are the same run (runs are deterministic): every setting but the
+    display ones."""
+    d = s.describe()
+    for k in ("progress", "gui"):
+        d.pop(k, None)
+    return json.dumps(d, sort_keys=True, default=str)
+
+
 class Campaign:
+    """The runs of one `make validate`, two at a time. Settings already run in this campaign
+    are not run again (e.g. the flat walk at the lower end of several bisections, or the
+    all-on / all-off rows of the ablation that are the outdoor section's runs)."""
+
     def __init__(self, fmu_path, out_dir, workers: int | None = None, progress: bool = True):
         self.fmu_path = Path(fmu_path)
         self.out_dir = Path(out_dir)
@@ -116,6 +132,7 @@ class Campaign:
         self.progress = progress
         self.runs = 0
         self._pool = None
+        self._memo: dict[str, Outcome] = {}
 
     def __enter__(self):
         self._pool = ProcessPoolExecutor(self.workers,
@@ -139,15 +156,30 @@ class Campaign:
         return self._pool.submit(fn, *args)
 
     def run(self, jobs: list[Job], desc: str = "runs") -> dict[str, Outcome]:
+        """{job name: outcome}; a job whose settings this campaign has run already (with a
+        trace, if it asks for one) gets that run's outcome."""
         names = [j.name for j in jobs]
         if len(set(names)) != len(names):
             raise ValueError(f"duplicate job names in {names}")
-        bar = self._bar(len(jobs), desc)
-        futures = [self._pool.submit(_work, self.fmu_path, self.out_dir, j) for j in jobs]
-        out = {}
-        for f in futures:
+        out, todo, waiting = {}, [], {}
+        for j in jobs:
+            k = settings_key(j.settings)
+            o = self._memo.get(k)
+            if o is not None and (not j.keep_trace or o.trace_path is not None):
+                out[j.name] = o
+            elif k in waiting:
+                waiting[k].append(j.name)
+            else:
+                waiting[k] = [j.name]
+                todo.append(j)
+        bar = self._bar(len(todo), desc)
+        futures = [(j, self._pool.submit(_work, self.fmu_path, self.out_dir, j)) for j in todo]
+        for j, f in futures:
             o = f.result()
-            out[o.name] = o
+            k = settings_key(j.settings)
+            self._memo[k] = o
+            for name in waiting[k]:
+                out[name] = o
             self.runs += 1
             if bar is not None:
                 bar.update(1)
@@ -156,32 +188,28 @@ class Campaign:
         return out
 
     def bisect(self, searches: list[Bisection], desc: str = "bisections") -> list[Bisection]:
-        """Run all searches side by side: each round submits the next trial of every
-        unfinished search, so the workers stay busy."""
-        state = {}
-        for b in searches:
-            state[b.name] = [b.lo, b.hi, "check_lo"]
-        total = sum(2 + max(0, math.ceil(math.log2(max((b.hi - b.lo) / b.resolution, 1.0))))
-                    for b in searches)
-        bar = self._bar(total, desc)
+        """Run all searches side by side (check lo; if it survives check hi; then halve
+        [lo, hi] until hi - lo <= resolution): each round runs the next trial of every
+        unfinished search in one batch, so the workers stay busy. Trials are named
+        <search>_<value>; their commands go to Bisection.commands."""
+        state = {b.name: [b.lo, b.hi, "check_lo"] for b in searches}
         while True:
             pending = []
             for b in searches:
                 lo, hi, phase = state[b.name]
                 if phase == "done":
                     continue
-                value = lo if phase == "check_lo" else (hi if phase == "check_hi" else 0.5 * (lo + hi))
-                job = b.make_job(value)
-                pending.append((b, value, self._pool.submit(_work, self.fmu_path, self.out_dir, job)))
+                value = lo if phase == "check_lo" else hi if phase == "check_hi" else 0.5 * (lo + hi)
+                job = dataclasses.replace(b.make_job(value), name=f"{b.name}_{value:g}")
+                pending.append((b, value, job))
             if not pending:
                 break
-            for b, value, f in pending:
-                o = f.result()
+            outs = self.run([j for _, _, j in pending], desc)
+            for b, value, job in pending:
+                o = outs[job.name]
                 ok = bool(b.survives(o.summary))
                 b.trials.append((value, ok, o.summary))
-                self.runs += 1
-                if bar is not None:
-                    bar.update(1)
+                b.commands[value] = command_line(job.settings, job.name, str(self.out_dir))
                 lo, hi, phase = state[b.name]
                 if phase == "check_lo":
                     state[b.name] = [lo, hi, "check_hi" if ok else "done"]
@@ -190,8 +218,6 @@ class Campaign:
                 else:
                     lo, hi = (value, hi) if ok else (lo, value)
                     state[b.name] = [lo, hi, "done" if hi - lo <= b.resolution + 1e-12 else "bisect"]
-        if bar is not None:
-            bar.close()
         return searches
 
 
@@ -200,4 +226,4 @@ def stabilizer_settings(on: bool, **kw) -> RunSettings:
 
 
 __all__ = ["BLOCKS", "Bisection", "Campaign", "Job", "Outcome", "command_line",
-           "stabilizer_settings"]
+           "settings_key", "stabilizer_settings"]

@@ -3,15 +3,13 @@
 and off; then the steepest slope (up and down) and the largest pavement amplitude walked for
 10 steps, on and off, by bisection.
 
-Also the helpers the sections outdoor, ablation, push_recovery and robustness share: a memo of
-outcomes (identical settings run once per `make validate`, e.g. the flat walk that checks the
-lower end of three bisections, or the all-on / all-off rows of the ablation that are the
-outdoor runs), and a bisection driver on top of it (the same search as Campaign.bisect: check
-lo, check hi, then halve; all searches side by side, two runs at a time).
+Also the helpers the sections ablation and push_recovery share with it: the outdoor pattern's
+settings, the terrains, and the text of bisection results (the runs and the bisections
+themselves are Campaign.run and Campaign.bisect, which run identical settings once per
+`make validate`).
 """
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -19,7 +17,7 @@ import numpy as np
 from pybullet_host.master import RunSettings, make_pattern
 from pybullet_host.terrain import Pavement, Slope
 
-from .campaign import Bisection, Job, Outcome, command_line
+from .campaign import Bisection, Job
 from .report import Context, Section, md_table
 
 # --- the terrains of the outdoor experiments --------------------------------------------------
@@ -72,74 +70,9 @@ def max_inclination_deg(terrain, steps: int, width: float = 0.14) -> float:
     return float(np.degrees(np.arccos(np.clip(n[..., 2].min(), -1, 1))))
 
 
-# --- memo of outcomes, bisections --------------------------------------------------------------
+# --- results of bisections ----------------------------------------------------------------------
 
-_MEMO: dict[str, Outcome] = {}
 LAST_RESULTS: dict = {}      # (quick, search name) -> result, for the ablation's pavement
-
-
-def _key(s: RunSettings) -> str:
-    return (command_line(s, "x", "x") + f" fall={s.fall_height:g},{s.fall_tilt:g}"
-            + f" stand={s.stand_start},{s.stand_end}")
-
-
-def run_jobs(ctx: Context, jobs: list[Job], desc: str = "runs") -> dict[str, Outcome]:
-    """Campaign.run with the memo: settings already run in this process (and not asking for
-    a trace that does not exist) are not run again. Returns {job name: outcome}."""
-    out, todo, by_key = {}, [], {}
-    for j in jobs:
-        k = _key(j.settings)
-        o = _MEMO.get(k)
-        if o is not None and (not j.keep_trace or o.trace_path is not None):
-            out[j.name] = o
-        elif k in by_key:
-            by_key[k].append(j.name)
-        else:
-            by_key[k] = [j.name]
-            todo.append(j)
-    if todo:
-        done = ctx.campaign.run(todo, desc=desc)
-        for j in todo:
-            o = done[j.name]
-            _MEMO[_key(j.settings)] = o
-            for name in by_key[_key(j.settings)]:
-                out[name] = o
-    return out
-
-
-def bisect(ctx: Context, searches: list[Bisection], desc: str = "bisections") -> dict:
-    """The search of Campaign.bisect (check lo; if it survives check hi; then halve [lo, hi]
-    until hi - lo <= resolution), every search's next trial in one batch, through the memo.
-    Returns {search name: {value: command}} for the report."""
-    state = {b.name: [b.lo, b.hi, "check_lo"] for b in searches}
-    commands = {b.name: {} for b in searches}
-    while True:
-        pending = []
-        for b in searches:
-            lo, hi, phase = state[b.name]
-            if phase == "done":
-                continue
-            value = lo if phase == "check_lo" else hi if phase == "check_hi" else 0.5 * (lo + hi)
-            job = b.make_job(value)
-            job = dataclasses.replace(job, name=f"{b.name}_{value:g}")
-            pending.append((b, value, job))
-        if not pending:
-            break
-        outs = run_jobs(ctx, [j for _, _, j in pending], desc)
-        for b, value, job in pending:
-            o = outs[job.name]
-            ok = bool(b.survives(o.summary))
-            b.trials.append((value, ok, o.summary))
-            commands[b.name][value] = command_line(job.settings, job.name, str(ctx.campaign.out_dir))
-            lo, hi, phase = state[b.name]
-            if phase == "check_lo":
-                state[b.name] = [lo, hi, "check_hi" if ok else "done"]
-            elif phase == "check_hi":
-                state[b.name] = [lo, hi, "done" if ok else "bisect"]
-            else:
-                lo, hi = (value, hi) if ok else (lo, value)
-                state[b.name] = [lo, hi, "done" if hi - lo <= b.resolution + 1e-12 else "bisect"]
-    return commands
 
 
 def walked_all(summary: dict) -> bool:
@@ -242,7 +175,7 @@ def run(ctx: Context) -> Section:
              ("pavement", f"pavement, {PAVEMENT_AMP * 1000:g} mm bumps", pavement(PAVEMENT_AMP))]
     jobs = [Job(f"outdoor_{c}_{'on' if on else 'off'}", walk_settings(on, terr, steps), True)
             for c, _, terr in cases for on in (True, False)]
-    outs = run_jobs(ctx, jobs, "outdoor walks")
+    outs = ctx.campaign.run(jobs, "outdoor walks")
     rows, metrics, traces = [], {"runs": {}}, {}
     for c, label, terr in cases:
         incl = max_inclination_deg(terr, steps)
@@ -285,8 +218,8 @@ def run(ctx: Context) -> Section:
         searches.append(Bisection(
             f"pavement_{tag}", lambda v, on=on: Job("", walk_settings(on, pavement(v), steps)),
             lo_p, hi_p, res_p, survives=walked_all))
-    commands = bisect(ctx, searches, "outdoor bisections")
-    found = {b.name: bisection_outcome(b, commands[b.name]) for b in searches}
+    ctx.campaign.bisect(searches, "outdoor bisections")
+    found = {b.name: bisection_outcome(b, b.commands) for b in searches}
     metrics["bisections"] = found
     LAST_RESULTS[(quick, "pavement_on")] = found["pavement_on"]["result"]
 

@@ -127,8 +127,8 @@ def run(ctx: Context) -> Section:
             searches.append(Bisection(f"push_{key}_{'on' if on else 'off'}",
                                       lambda J, make=make, on=on: Job("", make(on, J)),
                                       0.0, float(hi), res, survives=survives))
-    commands = od.bisect(ctx, searches, "push bisections")
-    found = {b.name: od.bisection_outcome(b, commands[b.name]) for b in searches}
+    ctx.campaign.bisect(searches, "push bisections")
+    found = {b.name: od.bisection_outcome(b, b.commands) for b in searches}
     res_of = {b.name: b.resolution for b in searches}
 
     rows, metrics, main, cmd_lines = [], {"bisections": found, "bound": {}}, [], []

@@ -38,7 +38,7 @@ def run(ctx: Context) -> Section:
     jobs = [Job(f"robustness_{key}", od.walk_settings(True, None, steps, scenario="walk",
                                                       sensor_model=sm, mass_scale=ms))
             for key, _, sm, ms in cases]
-    outs = od.run_jobs(ctx, jobs, "robustness")
+    outs = ctx.campaign.run(jobs, "robustness")
     nominal = outs["robustness_nominal"].summary
     rows, metrics, cmds = [], {}, []
     for (key, label, _, _), job in zip(cases, jobs):
