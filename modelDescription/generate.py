@@ -393,24 +393,25 @@ def generate_source(table) -> str:
             out.append("    {" + ", ".join(fields) + "},")
         out.append("};")
         out.append("")
-        out += [
-            f"const {info} *fmu_find_{C_LOWER[kind]}(unsigned int vr)",
-            "{",
-            f"    size_t lo = 0, hi = FMU_N_{upper};",
-            "    while (lo < hi) {",
-            "        size_t mid = lo + (hi - lo) / 2;",
-            f"        unsigned int v = fmu_{C_LOWER[kind]}_variables[mid].vr;",
-            "        if (v == vr) {",
-            f"            return &fmu_{C_LOWER[kind]}_variables[mid];",
-            "        }",
-            "        if (v < vr) {",
-            "            lo = mid + 1;",
-            "        } else {",
-            "            hi = mid;",
-            "        }",
-            "    }",
-            "    return NULL;",
-            "}", ""]
+        # Lookup by a direct table from value reference to slot (fmi2SetReal checks and then
+        # sets every value, two lookups per value of the 110 inputs each period: a binary
+        # search cost 54 ns per value, measured by `make bench`).
+        lower = C_LOWER[kind]
+        n_slots = (max(v.vr for v in variables) + 1) if variables else 1
+        if n_slots > 65536 or len(variables) > 65535:
+            raise ValueError(f"{kind} value references must stay below 65536 for the lookup "
+                             f"table of fmu_find_{lower} (largest: {n_slots - 1})")
+        out.append(f"/* slot + 1 of each value reference, 0: no {kind} variable */")
+        out.append(f"static const unsigned short fmu_{lower}_slot[{n_slots}] = {{")
+        out += [f"    [{v.vr}] = {k + 1}," for k, v in enumerate(variables)]
+        out += ["};", "",
+                f"const {info} *fmu_find_{lower}(unsigned int vr)",
+                "{",
+                f"    if (vr >= {n_slots}u || fmu_{lower}_slot[vr] == 0) {{",
+                "        return NULL;",
+                "    }",
+                f"    return &fmu_{lower}_variables[fmu_{lower}_slot[vr] - 1];",
+                "}", ""]
 
     out += ["void fmu_set_start_values(RealVariables *r, IntegerVariables *i, BooleanVariables *b)",
             "{", "    int j;"]
