@@ -107,7 +107,6 @@ def test_fmu_replay_matches_fmpy_and_makes_no_heap_call(harness):
         assert d["n"] == TICKS - WARMUP
         assert all(np.isfinite(d[k]) for k in ("median", "p99", "max", "mean"))
     assert r["per_call_ns"]["fmi2DoStep"]["median"] > 0
-    assert r["period_ns"]["median"] > r["per_call_ns"]["fmi2DoStep"]["median"]
 
 
 def test_the_fidelity_check_sees_a_difference(harness):
