@@ -7,6 +7,8 @@ import json
 import math
 from pathlib import Path
 
+from pybullet_host.trace import jsonable
+
 from .cprograms import CALLS, GROUP_TITLES
 
 TARGETS = {"doStep_median_ns": 3000.0, "doStep_p99_ns": 6000.0, "allocations": 0,
@@ -364,16 +366,7 @@ def write(R: dict, out_dir: Path) -> str:
     clean = {k: v for k, v in R.items() if not k.startswith("_")}
     if "fmu_replay" in clean:
         clean["fmu_replay"] = {k: v for k, v in clean["fmu_replay"].items() if not k.startswith("_")}
-    Path(out_dir, "bench.json").write_text(json.dumps(clean, indent=2, default=_jsonable) + "\n")
+    Path(out_dir, "bench.json").write_text(json.dumps(clean, indent=2, default=jsonable) + "\n")
     return text
 
 
-def _jsonable(x):
-    import numpy as np
-    if isinstance(x, np.generic):
-        return x.item()
-    if isinstance(x, np.ndarray):
-        return x.tolist()
-    if isinstance(x, Path):
-        return str(x)
-    raise TypeError(f"not JSON serialisable: {type(x).__name__}")

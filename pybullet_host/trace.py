@@ -64,11 +64,12 @@ def metadata_path(trace_path: str | Path) -> Path:
 
 def write_metadata(trace_path: str | Path, metadata: dict) -> Path:
     path = metadata_path(trace_path)
-    path.write_text(json.dumps(metadata, indent=2, sort_keys=True, default=_jsonable) + "\n")
+    path.write_text(json.dumps(metadata, indent=2, sort_keys=True, default=jsonable) + "\n")
     return path
 
 
-def _jsonable(x):
+def jsonable(x):
+    """json.dumps' default= for NumPy scalars and arrays and paths (traces, reports, bench)."""
     if isinstance(x, np.generic):
         return x.item()
     if isinstance(x, np.ndarray):

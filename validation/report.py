@@ -8,6 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
+from pybullet_host.trace import jsonable
+
 from .campaign import Campaign
 
 
@@ -45,14 +47,6 @@ def md_table(header: list[str], rows: list[list]) -> str:
     return "\n".join(lines)
 
 
-def _jsonable(x):
-    if isinstance(x, (np.floating, np.integer)):
-        return x.item()
-    if isinstance(x, np.ndarray):
-        return x.tolist()
-    if isinstance(x, Path):
-        return str(x)
-    raise TypeError(type(x).__name__)
 
 
 def write_report(out_dir: Path, sections: list[Section], header: str) -> Path:
@@ -71,5 +65,5 @@ def write_report(out_dir: Path, sections: list[Section], header: str) -> Path:
     path.write_text("\n".join(lines) + "\n")
     (out_dir / "report.json").write_text(
         json.dumps({s.title: s.metrics for s in sections}, indent=2, sort_keys=True,
-                   default=_jsonable) + "\n")
+                   default=jsonable) + "\n")
     return path
