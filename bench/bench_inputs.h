@@ -40,6 +40,46 @@ typedef struct {
     int32_t *bool_in;     /* [n_rows][n_bool_in] */
 } BenchInputs;
 
+/* The options both programs take after their positional arguments. */
+typedef struct {
+    long n_ticks;                /* --ticks N (default 100,000) */
+    int cpu;                     /* --cpu C (default -1: the one bench_pin_cpu picks) */
+    int lock;                    /* mlockall, unless --no-lock */
+    const char *timings_path;    /* --timings FILE */
+    const char *outputs_path;    /* --outputs FILE, where `with_outputs` */
+} BenchOptions;
+
+/* Parse argv[first..]: 0, or 2 with a message on stderr (the programs' exit code). */
+static int bench_parse_options(int argc, char **argv, int first, int with_outputs,
+                               BenchOptions *o)
+{
+    o->n_ticks = 100000;
+    o->cpu = -1;
+    o->lock = 1;
+    o->timings_path = o->outputs_path = NULL;
+    for (int a = first; a < argc; a++) {
+        if (!strcmp(argv[a], "--ticks") && a + 1 < argc)
+            o->n_ticks = atol(argv[++a]);
+        else if (!strcmp(argv[a], "--cpu") && a + 1 < argc)
+            o->cpu = atoi(argv[++a]);
+        else if (!strcmp(argv[a], "--timings") && a + 1 < argc)
+            o->timings_path = argv[++a];
+        else if (with_outputs && !strcmp(argv[a], "--outputs") && a + 1 < argc)
+            o->outputs_path = argv[++a];
+        else if (!strcmp(argv[a], "--no-lock"))
+            o->lock = 0;
+        else {
+            fprintf(stderr, "unknown argument %s\n", argv[a]);
+            return 2;
+        }
+    }
+    if (o->n_ticks < 1) {
+        fprintf(stderr, "--ticks must be positive\n");
+        return 2;
+    }
+    return 0;
+}
+
 static void *bench_read_array(FILE *f, size_t n, size_t size, const char *what)
 {
     void *p = calloc(n ? n : 1, size);

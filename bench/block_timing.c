@@ -99,9 +99,7 @@ static Instance inst_a, inst_b;
 
 int main(int argc, char **argv)
 {
-    const char *timings_path = NULL;
-    long n_ticks = 100000;
-    int cpu_req = -1, lock = 1;
+    BenchOptions opt;
     BenchInputs in;
 
     if (argc < 2) {
@@ -109,24 +107,8 @@ int main(int argc, char **argv)
                 "[--no-lock]\n", argv[0]);
         return 2;
     }
-    for (int a = 2; a < argc; a++) {
-        if (!strcmp(argv[a], "--ticks") && a + 1 < argc)
-            n_ticks = atol(argv[++a]);
-        else if (!strcmp(argv[a], "--cpu") && a + 1 < argc)
-            cpu_req = atoi(argv[++a]);
-        else if (!strcmp(argv[a], "--timings") && a + 1 < argc)
-            timings_path = argv[++a];
-        else if (!strcmp(argv[a], "--no-lock"))
-            lock = 0;
-        else {
-            fprintf(stderr, "unknown argument %s\n", argv[a]);
-            return 2;
-        }
-    }
-    if (n_ticks < 1) {
-        fprintf(stderr, "--ticks must be positive\n");
+    if (bench_parse_options(argc, argv, 2, 0, &opt) != 0)
         return 2;
-    }
     bench_read_inputs(argv[1], &in);
     if (check_variable_tables(&in) != 0) {
         fprintf(stderr, "the inputs file's value references are not those of this build's "
@@ -135,15 +117,17 @@ int main(int argc, char **argv)
     }
     const long per_pass = (long)in.n_rows - 1;
     const int stride = 1 + N_BLOCKS;
-    uint32_t *timings = calloc((size_t)n_ticks * stride, sizeof(uint32_t));
+    uint32_t *timings = calloc((size_t)opt.n_ticks * stride, sizeof(uint32_t));
     uint32_t *scratch = calloc(200000, sizeof(uint32_t));
     if (!timings || !scratch) {
         fprintf(stderr, "out of memory\n");
         return 2;
     }
-    memset(timings, 0, (size_t)n_ticks * stride * sizeof(uint32_t));
+    /* Touch every page now (calloc maps them lazily, and mlockall may be refused): no page
+     * fault inside the timed loop. */
+    memset(timings, 0, (size_t)opt.n_ticks * stride * sizeof(uint32_t));
 
-    const int cpu = bench_pin_cpu(cpu_req);
+    const int cpu = bench_pin_cpu(opt.cpu);
     const TimerCost timer = bench_timer_cost(scratch, 200000);
 
     /* tick 0 of both */
@@ -154,17 +138,17 @@ int main(int argc, char **argv)
     bench_controller_tick(&inst_b.s, &inst_b.r, &inst_b.i, &inst_b.b);
     long first_mismatch = same_outputs(&inst_a, &inst_b) ? -1 : 0;
     long mismatches = first_mismatch < 0 ? 0 : 1;
-    const int locked = lock ? bench_lock_memory() : 0;
+    const int locked = opt.lock ? bench_lock_memory() : 0;
 
     long k = 0, passes = 1;
     const uint64_t wall0 = bench_now_ns();
-    for (long i = 0; i < n_ticks; i++) {
+    for (long i = 0; i < opt.n_ticks; i++) {
         if (k == per_pass) {
             start(&inst_a, &in);
             start(&inst_b, &in);
             controller_tick(&inst_a.s, &inst_a.r, &inst_a.i, &inst_a.b);
             n_marks = 0;
-    bench_controller_tick(&inst_b.s, &inst_b.r, &inst_b.i, &inst_b.b);
+            bench_controller_tick(&inst_b.s, &inst_b.r, &inst_b.i, &inst_b.b);
             k = 0;
             passes++;
         }
@@ -191,10 +175,10 @@ int main(int argc, char **argv)
     }
     const uint64_t wall1 = bench_now_ns();
 
-    if (timings_path) {
-        FILE *f = fopen(timings_path, "wb");
-        if (!f || fwrite(timings, sizeof(uint32_t) * stride, (size_t)n_ticks, f) != (size_t)n_ticks) {
-            perror(timings_path);
+    if (opt.timings_path) {
+        FILE *f = fopen(opt.timings_path, "wb");
+        if (!f || fwrite(timings, sizeof(uint32_t) * stride, (size_t)opt.n_ticks, f) != (size_t)opt.n_ticks) {
+            perror(opt.timings_path);
             return 2;
         }
         fclose(f);
@@ -205,7 +189,7 @@ int main(int argc, char **argv)
            "\"resolution_ns\": %d}, \"loop_wall_s\": %.6f, "
            "\"copy_matches\": %s, \"first_mismatch_row\": %ld, \"mismatched_ticks\": %ld, "
            "\"columns\": [\"controller_tick\"",
-           n_ticks, in.n_rows, per_pass, passes, cpu, cpu_req, locked, timer.median, timer.p99,
+           opt.n_ticks, in.n_rows, per_pass, passes, cpu, opt.cpu, locked, timer.median, timer.p99,
            timer.min, timer.resolution_ns, (double)(wall1 - wall0) * 1e-9,
            first_mismatch < 0 ? "true" : "false", first_mismatch, mismatches);
     for (int j = 0; j < N_BLOCKS; j++)

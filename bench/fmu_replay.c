@@ -94,9 +94,7 @@ static void disarm(void) { if (mc_disarm) mc_disarm(); }
 
 int main(int argc, char **argv)
 {
-    const char *timings_path = NULL, *outputs_path = NULL;
-    long n_ticks = 100000;
-    int cpu_req = -1, lock = 1;
+    BenchOptions opt;
     BenchInputs in;
 
     if (argc < 3) {
@@ -104,26 +102,8 @@ int main(int argc, char **argv)
                 "[--timings FILE] [--outputs FILE] [--no-lock]\n", argv[0]);
         return 2;
     }
-    for (int a = 3; a < argc; a++) {
-        if (!strcmp(argv[a], "--ticks") && a + 1 < argc)
-            n_ticks = atol(argv[++a]);
-        else if (!strcmp(argv[a], "--cpu") && a + 1 < argc)
-            cpu_req = atoi(argv[++a]);
-        else if (!strcmp(argv[a], "--timings") && a + 1 < argc)
-            timings_path = argv[++a];
-        else if (!strcmp(argv[a], "--outputs") && a + 1 < argc)
-            outputs_path = argv[++a];
-        else if (!strcmp(argv[a], "--no-lock"))
-            lock = 0;
-        else {
-            fprintf(stderr, "unknown argument %s\n", argv[a]);
-            return 2;
-        }
-    }
-    if (n_ticks < 1) {
-        fprintf(stderr, "--ticks must be positive\n");
+    if (bench_parse_options(argc, argv, 3, 1, &opt) != 0)
         return 2;
-    }
     bench_read_inputs(argv[2], &in);
     const long per_pass = (long)in.n_rows - 1;   /* doSteps of one pass of the recording */
 
@@ -146,7 +126,7 @@ int main(int argc, char **argv)
     LOAD(fmi2GetReal) LOAD(fmi2GetInteger) LOAD(fmi2GetBoolean) LOAD(fmi2DoStep)
 
     /* every buffer of the measured loop, allocated and touched before it */
-    uint32_t *timings = calloc((size_t)n_ticks * N_CALLS, sizeof(uint32_t));
+    uint32_t *timings = calloc((size_t)opt.n_ticks * N_CALLS, sizeof(uint32_t));
     uint32_t *scratch = calloc(200000, sizeof(uint32_t));
     double *out_real = calloc(in.n_out_real + 1, sizeof(double));
     fmi2Integer *out_int = calloc(in.n_out_int + 1, sizeof(fmi2Integer));
@@ -161,7 +141,9 @@ int main(int argc, char **argv)
         fprintf(stderr, "out of memory\n");
         return 2;
     }
-    memset(timings, 0, (size_t)n_ticks * N_CALLS * sizeof(uint32_t));
+    /* Touch every page now (calloc maps them lazily, and mlockall may be refused): no page
+     * fault inside the timed loop. */
+    memset(timings, 0, (size_t)opt.n_ticks * N_CALLS * sizeof(uint32_t));
     for (uint32_t j = 0; j < in.n_par_bool; j++)
         par_bool[j] = in.par_bool[j] ? fmi2True : fmi2False;
 
@@ -190,7 +172,7 @@ int main(int argc, char **argv)
         return 2;
     }
 
-    const int cpu = bench_pin_cpu(cpu_req);
+    const int cpu = bench_pin_cpu(opt.cpu);
     const TimerCost timer = bench_timer_cost(scratch, 200000);
     int failures = 0, warnings = 0, reinit_failures = 0;
 
@@ -225,12 +207,12 @@ int main(int argc, char **argv)
     for (uint32_t j = 0; j < in.n_out_bool; j++)
         rec_bool[j] = out_bool[j];
 
-    const int locked = lock ? bench_lock_memory() : 0;
+    const int locked = opt.lock ? bench_lock_memory() : 0;
 
     long k = 0;          /* tick within the current pass (doStep k+1 of the recording) */
     long passes = 1;
     const uint64_t wall0 = bench_now_ns();
-    for (long i = 0; i < n_ticks; i++) {
+    for (long i = 0; i < opt.n_ticks; i++) {
         if (k == per_pass) {   /* end of the recording: start a new pass, untimed */
             counts_read(c0);
             arm();
@@ -299,18 +281,18 @@ int main(int argc, char **argv)
     fmi2Terminate(c);
     fmi2FreeInstance(c);
 
-    if (timings_path) {
-        FILE *f = fopen(timings_path, "wb");
-        if (!f || fwrite(timings, sizeof(uint32_t) * N_CALLS, (size_t)n_ticks, f) != (size_t)n_ticks) {
-            perror(timings_path);
+    if (opt.timings_path) {
+        FILE *f = fopen(opt.timings_path, "wb");
+        if (!f || fwrite(timings, sizeof(uint32_t) * N_CALLS, (size_t)opt.n_ticks, f) != (size_t)opt.n_ticks) {
+            perror(opt.timings_path);
             return 2;
         }
         fclose(f);
     }
-    if (outputs_path) {
-        FILE *f = fopen(outputs_path, "wb");
+    if (opt.outputs_path) {
+        FILE *f = fopen(opt.outputs_path, "wb");
         if (!f) {
-            perror(outputs_path);
+            perror(opt.outputs_path);
             return 2;
         }
         fwrite(rec_real, sizeof(double), (size_t)first_pass_rows * in.n_out_real, f);
@@ -334,7 +316,7 @@ int main(int argc, char **argv)
            "\"memalign\": %lu}, \"loop_total\": %lu, \"reinit_total\": %lu}, "
            "\"calls\": [\"fmi2SetReal\", \"fmi2SetBoolean\", \"fmi2DoStep\", \"fmi2GetReal\", "
            "\"fmi2GetInteger\", \"fmi2GetBoolean\"]}\n",
-           n_ticks, in.n_rows, per_pass, passes, first_pass_rows, in.dt, cpu, cpu_req, locked,
+           opt.n_ticks, in.n_rows, per_pass, passes, first_pass_rows, in.dt, cpu, opt.cpu, locked,
            timer.median, timer.p99, timer.min, timer.resolution_ns, (double)(wall1 - wall0) * 1e-9,
            warnings, failures, reinit_failures, log_count, log_json(), counting ? "true" : "false",
            calibration, loop_counts[0], loop_counts[1], loop_counts[2], loop_counts[3],

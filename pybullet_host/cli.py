@@ -97,6 +97,17 @@ def parse_param(text: str):
     return name, int(v) if v.is_integer() and "." not in value and "e" not in low else v
 
 
+def parse_param_at(text: str):
+    t, sep, assignment = text.partition(":")
+    try:
+        t = float(t)
+    except ValueError:
+        t = None
+    if not sep or t is None:
+        raise argparse.ArgumentTypeError(f"--param-at {text!r}: need T:NAME=VALUE, T in s")
+    return t, dict([parse_param(assignment)])
+
+
 def _run_arguments(p: argparse.ArgumentParser):
     g = p.add_argument_group("walking pattern")
     g.add_argument("--scenario", choices=sorted(SCENARIOS), default="walk",
@@ -108,6 +119,10 @@ def _run_arguments(p: argparse.ArgumentParser):
     g.add_argument("--step-length", type=float, help="m (default: the scenario's)")
     g.add_argument("--period", type=float, help="s per step (default: the scenario's)")
     g.add_argument("--ds-ratio", type=float, help="share of double support in a step (default 0.2)")
+    g.add_argument("--stand-start", type=float,
+                   help="s of standing before the first step (default: the scenario's)")
+    g.add_argument("--stand-end", type=float,
+                   help="s of standing after the last step (default: the scenario's)")
     g.add_argument("--zc", type=float, help="CoM height of the pattern, m (default 0.79: this "
                                             "model's CoM is 0.846 m with straight legs)")
     g = p.add_argument_group("stabilizer")
@@ -117,6 +132,9 @@ def _run_arguments(p: argparse.ArgumentParser):
                    help=f"switch blocks off with the stabilizer on: {', '.join(BLOCKS)}")
     g.add_argument("--param", action="append", type=parse_param, default=[], metavar="NAME=VALUE",
                    help="set an FMU parameter (names as in modelDescription.xml), repeatable")
+    g.add_argument("--param-at", action="append", type=parse_param_at, default=[],
+                   metavar="T:NAME=VALUE", help="set a tunable FMU parameter from the tick at "
+                   "T s on (e.g. 4:lipm.p_aux.x=0.02, the step of IV-B), repeatable")
     g.add_argument("--fmu", type=Path, default=DEFAULT_FMU, help=f"default {DEFAULT_FMU}")
     g = p.add_argument_group("plant")
     g.add_argument("--terrain", type=parse_terrain, default=Flat(), help=TERRAIN_HELP)
@@ -152,6 +170,8 @@ def settings_from(args) -> RunSettings:
                     if (noise or bias or delay or dropout) else None)
     return RunSettings(scenario=args.scenario, steps=args.steps, step_length=args.step_length,
                        period=args.period, ds_ratio=args.ds_ratio, z_c=args.zc,
+                       stand_start=args.stand_start, stand_end=args.stand_end,
+                       parameter_schedule=tuple(args.param_at),
                        stabilizer=args.stabilizer == "on", disable=tuple(args.disable),
                        fmu_parameters=dict(args.param), terrain=args.terrain,
                        pushes=list(args.push), sensor_model=sensor_model,

@@ -52,6 +52,9 @@ class RunSettings:
     stabilizer: bool = True
     disable: tuple = ()                 # blocks switched off with the stabilizer on (ablation)
     fmu_parameters: dict = field(default_factory=dict)
+    # Timed changes of tunable parameters, ((t, {name: value}), ...): set just before the doStep
+    # whose tick is at t, so the tick at t is the first to use them (e.g. the p_aux step of IV-B).
+    parameter_schedule: tuple = ()
     terrain: Terrain | None = None
     pushes: list = field(default_factory=list)
     sensor_model: SensorModel | None = None
@@ -149,6 +152,10 @@ def _run(s, plant, fmu, pattern, dt, n_ticks, wall0, out_dir, name):
 
     params = fmu_parameters(s, pattern)
     fmu.instantiate(start_time=0.0, parameters=params)
+    changes = sorted(((float(t), dict(p)) for t, p in s.parameter_schedule), key=lambda c: c[0])
+    unknown = sorted({n for _, p in changes for n in p} - set(fmu.variables))
+    if unknown:
+        raise KeyError(f"parameter_schedule: the FMU has no variable {', '.join(unknown)}")
 
     n_in = len(fmu.real_inputs)
     joint_names = list(pattern.joint_names)
@@ -221,6 +228,8 @@ def _run(s, plant, fmu, pattern, dt, n_ticks, wall0, out_dir, name):
         u[ref_idx] = ref_table[k + 1]
         t1 = clock()
         fmu.set_inputs(u, contact_table[k + 1])
+        while changes and changes[0][0] <= t + dt + 1e-9:
+            fmu.set_parameters(changes.pop(0)[1])
         t2 = clock()
         fmu.step(t, dt)
         t3 = clock()

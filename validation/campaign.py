@@ -41,7 +41,8 @@ def command_line(s: RunSettings, name: str = "trace", out: str = "build/runs") -
     from pybullet_host.terrain import Board, Flat, Pavement, Slope
     args = ["python", "-m", "pybullet_host", "run", "--scenario", s.scenario]
     for opt, v in (("--steps", s.steps), ("--step-length", s.step_length),
-                   ("--period", s.period), ("--ds-ratio", s.ds_ratio), ("--zc", s.z_c)):
+                   ("--period", s.period), ("--ds-ratio", s.ds_ratio),
+                   ("--stand-start", s.stand_start), ("--stand-end", s.stand_end), ("--zc", s.z_c)):
         if v is not None:
             args += [opt, f"{v:g}"]
     args += ["--stabilizer", "on" if s.stabilizer else "off"]
@@ -49,6 +50,9 @@ def command_line(s: RunSettings, name: str = "trace", out: str = "build/runs") -
         args += ["--disable", *s.disable]
     for k, v in s.fmu_parameters.items():
         args += ["--param", f"{k}={str(v).lower() if isinstance(v, bool) else v}"]
+    for t, changes in s.parameter_schedule:
+        for k, v in changes.items():
+            args += ["--param-at", f"{t:g}:{k}={str(v).lower() if isinstance(v, bool) else v}"]
     t = s.terrain
     if isinstance(t, Slope):
         spec = f"slope:{math.degrees(t.angle):g}:{math.degrees(t.direction):g}"

@@ -55,13 +55,18 @@ def edge_distance(points: np.ndarray, c: np.ndarray, u: np.ndarray) -> float:
     return best
 
 
-def stand_settings(on: bool, impulse: float, az_deg: float, quick: bool) -> RunSettings:
-    pushes = []
-    if impulse > 0:
-        a = math.radians(az_deg)
-        pushes = [Push(force=impulse / DURATION, direction=(math.cos(a), math.sin(a), 0.0),
-                       start=STAND_PUSH_T, duration=DURATION)]
-    return RunSettings(scenario="stand", stabilizer=on, pushes=pushes, progress=False)
+def pushes_of(impulse: float, az_deg: float, start: float) -> list:
+    """One horizontal push of `impulse` N s over DURATION at the pelvis (none for 0)."""
+    if impulse <= 0:
+        return []
+    a = math.radians(az_deg)
+    return [Push(force=impulse / DURATION, direction=(math.cos(a), math.sin(a), 0.0),
+                 start=start, duration=DURATION)]
+
+
+def stand_settings(on: bool, impulse: float, az_deg: float) -> RunSettings:
+    return RunSettings(scenario="stand", stabilizer=on,
+                       pushes=pushes_of(impulse, az_deg, STAND_PUSH_T), progress=False)
 
 
 def walk_push_time(pattern):
@@ -74,12 +79,7 @@ def walk_push_time(pattern):
 
 
 def walk_settings(on: bool, impulse: float, t_push: float, az_deg: float) -> RunSettings:
-    pushes = []
-    if impulse > 0:
-        a = math.radians(az_deg)
-        pushes = [Push(force=impulse / DURATION, direction=(math.cos(a), math.sin(a), 0.0),
-                       start=t_push, duration=DURATION)]
-    return od.walk_settings(on, None, WALK_STEPS, pushes=pushes)
+    return od.walk_settings(on, None, WALK_STEPS, pushes=pushes_of(impulse, az_deg, t_push))
 
 
 def run(ctx: Context) -> Section:
@@ -107,7 +107,7 @@ def run(ctx: Context) -> Section:
         u = np.array([math.cos(math.radians(az)), math.sin(math.radians(az))])
         d = edge_distance(poly_stand, c_stand, u)
         cases.append((f"stand_{label.split()[0]}", f"standing, {label}", az, d,
-                      lambda on, J, az=az: stand_settings(on, J, az, quick)))
+                      lambda on, J, az=az: stand_settings(on, J, az)))
     u = np.array([0.0, -1.0 if side == "R" else 1.0])
     d_walk = edge_distance(poly_walk, c_walk, u)
     cases.append(("walk_side", f"walking, sideways ({'right' if side == 'R' else 'left'}, "

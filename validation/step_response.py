@@ -4,15 +4,15 @@ eq. 22 by fitting the model of eq. 22-23 closed by eq. 24 to the response.
 
 Runs (scenario "stand", the FMU in lipm.mode 1 with k_p = -2.67, k_d = -0.34, every other
 parameter at its default): a baseline without a step, one with p_aux.x = 0.02 m from t_step on
-and one with p_aux.y = 0.02 m. p_aux is a tunable parameter: it is changed between two doSteps
-by `ScheduledFMU` (the master has no timed parameter changes; see `run_with_schedule`). Quick
+and one with p_aux.y = 0.02 m. p_aux is a tunable parameter, changed between two doSteps by the
+master (RunSettings.parameter_schedule, `--param-at` on its command line). Quick
 mode (make test): shorter runs, the sagittal step only. Full mode adds a diagnostic pair
 (baseline and sagittal step) with the foot damping's return to neutral made negligible.
 
 Besides the paper's model, the response is fitted with the damping-law model
 (`damping_law_system`), which is what a robot stiff on its position servos under eq. 14 does.
-The runs go to the campaign's worker pool (`_submit`) since campaign jobs cannot carry timed
-parameter changes; `python -m validation.step_response` repeats one run.
+The runs go to the campaign's worker pool (`_submit`): the analysis needs their columns, not
+only their summaries; `python -m pybullet_host run` repeats each (the section prints it).
 
 Everything is deterministic, so the response to the step is the difference of the step run and
 the baseline run, sample by sample: the slow settling of the standing robot and of the attitude
@@ -21,19 +21,16 @@ which the section checks).
 """
 from __future__ import annotations
 
-import argparse
-import contextlib
 import dataclasses
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 from scipy import linalg, optimize
 
 from pybullet_host import master
 from pybullet_host.master import RunSettings
-from pybullet_host.stabilizer_fmu import StabilizerFMU
+
+from .campaign import command_line
 
 # The experiment of the paper (IV-B, Fig. 9).
 K_P = -2.67
@@ -56,52 +53,6 @@ SIGNALS = ("est.com.{a}", "est.zmp.{a}", "est.com_vel.{a}", "truth.com.{a}", "tr
            "ctrl.foot.R.roll", "ctrl.foot.L.roll", "ctrl.z_ctrl")
 
 
-# --- timed parameter changes --------------------------------------------------------------
-
-class ScheduledFMU(StabilizerFMU):
-    """The master's FMU wrapper with timed changes of tunable parameters: the changes of time
-    t_s are set just before the doStep that computes the tick at t_s (the first doStep(t, h)
-    with t + h >= t_s), so the tick at t_s is the first to use them. The servos start moving
-    to that tick's command at t_s - h (the master hands it over at t, and the servos
-    interpolate to it over [t, t + h])."""
-
-    def __init__(self, fmu_path, schedule=(), instance_name: str = "stabilizer"):
-        super().__init__(fmu_path, instance_name)
-        self._pending = sorted(((float(t), dict(p)) for t, p in schedule), key=lambda e: e[0])
-        self.applied: list[tuple[float, dict]] = []
-
-    def step(self, t: float, h: float):
-        while self._pending and self._pending[0][0] <= t + h + 1e-9:
-            _, params = self._pending.pop(0)
-            self.set_parameters(params)
-            self.applied.append((t + h, params))
-        super().step(t, h)
-
-
-@contextlib.contextmanager
-def _master_fmu_with_schedule(schedule):
-    """master.run builds its FMU wrapper from the module global StabilizerFMU: swap in a
-    ScheduledFMU for the duration of one run (in this process only)."""
-    original = master.StabilizerFMU
-    master.StabilizerFMU = lambda path, *args, **kw: ScheduledFMU(path, schedule, *args, **kw)
-    try:
-        yield
-    finally:
-        master.StabilizerFMU = original
-
-
-def run_with_schedule(settings: RunSettings, schedule, fmu_path, out_dir=None,
-                      name: str = "trace") -> master.RunResult:
-    """master.run with timed parameter changes `schedule` = ((t, {name: value}), ...).
-    If the master has a RunSettings.parameter_schedule option (same format) it is used;
-    otherwise the master's FMU wrapper is replaced by ScheduledFMU for this run."""
-    if any(f.name == "parameter_schedule" for f in dataclasses.fields(RunSettings)):
-        settings = dataclasses.replace(settings, parameter_schedule=tuple(schedule))
-        return master.run(settings, fmu_path, out_dir, name)
-    with _master_fmu_with_schedule(schedule):
-        return master.run(settings, fmu_path, out_dir, name)
-
-
 # --- the runs -------------------------------------------------------------------------------
 
 def experiment_parameters(extra: dict | None = None) -> dict:
@@ -110,14 +61,19 @@ def experiment_parameters(extra: dict | None = None) -> dict:
     return params
 
 
-def experiment_settings(settle: float, after: float, extra: dict | None = None) -> RunSettings:
-    """Standing for settle + after seconds, the preliminary controller of eq. 24."""
+def experiment_settings(settle: float, after: float, axis: str | None,
+                        extra: dict | None = None) -> RunSettings:
+    """Standing for settle + after seconds, the preliminary controller of eq. 24, and the
+    p_aux step on `axis` (None: the baseline) at t = settle."""
+    schedule = () if axis is None else ((settle, {f"lipm.p_aux.{axis}": P_AUX}),)
     return RunSettings(scenario="stand", stand_start=settle, stand_end=after,
-                       fmu_parameters=experiment_parameters(extra), progress=False)
+                       fmu_parameters=experiment_parameters(extra),
+                       parameter_schedule=schedule, progress=False)
 
 
-def step_schedule(axis: str | None, t_step: float):
-    return () if axis is None else ((t_step, {f"lipm.p_aux.{axis}": P_AUX}),)
+# The exploratory run the findings cite: foot damping D / 10, a sagittal step after 2 s.
+SOFT_DAMPING_RUN = experiment_settings(2.0, 3.1, "x", {"foot_damping.D_pitch": 40.0,
+                                                       "foot_damping.D_roll": 15.0})
 
 
 def _columns(axis_signals=AXES):
@@ -130,29 +86,16 @@ def _columns(axis_signals=AXES):
     return cols
 
 
-def _work(fmu_path, out_dir, name, settings, schedule, keep_trace):
+def _work(fmu_path, out_dir, name, settings, keep_trace):
     """One run in a worker process: (name, summary, trace path, {column: values}, every
     column as a float array for the determinism check)."""
-    settings.progress = False
-    result = run_with_schedule(settings, schedule, fmu_path,
-                               out_dir if keep_trace else None, name)
+    result = master.run(settings, fmu_path, out_dir if keep_trace else None, name)
     data = result.trace.data
     cols = result.trace.column_index(_columns())
     kept = {c: data[:, i].copy() for c, i in zip(_columns(), cols)}
     return dict(name=name, summary=result.summary,
                 trace_path=None if result.trace_path is None else str(result.trace_path),
                 columns=kept, all=data.copy(), pattern_z_c=result.pattern.z_c)
-
-
-def repeat_command(name: str, axis: str | None, settle: float, after: float,
-                   extra: dict | None = None, out: str = "build/runs") -> str:
-    """The command that repeats one run of this section."""
-    args = ["python", "-m", "validation.step_response", "--settle", f"{settle:g}",
-            "--after", f"{after:g}", "--axis", axis or "none"]
-    for k, v in (extra or {}).items():
-        args += ["--param", f"{k}={v}"]
-    args += ["--out", out, "--name", name]
-    return " ".join(args)
 
 
 # --- models -----------------------------------------------------------------------------------
@@ -327,12 +270,12 @@ def fit_model(model: str, r: Response, dt: float, fixed: dict, free: tuple,
 
 # --- the section ------------------------------------------------------------------------------
 
-def _submit(ctx, name, settings, schedule, keep_trace=True):
+def _submit(ctx, name, settings, keep_trace=True):
     """One run of this section in the campaign's worker pool (the campaign's own jobs cannot
     carry timed parameter changes, so the section submits its worker function to the same
     pool: the two-runs-at-a-time budget is shared)."""
     return ctx.campaign.submit(_work, ctx.fmu_path, ctx.campaign.out_dir, name, settings,
-                                     schedule, keep_trace)
+                               keep_trace)
 
 
 def _identical_before(step_all: np.ndarray, base_all: np.ndarray, k0: int) -> bool:
@@ -392,14 +335,14 @@ def run(ctx):
     window = min(FIT_WINDOW, after - 0.1)
     names = {"base": "step_response_base", "x": "step_response_x", "y": "step_response_y"}
     keys = ("base",) + tuple(axes)
-    futures = {key: _submit(ctx, names[key], experiment_settings(settle, after),
-                            step_schedule(None if key == "base" else key, settle))
-               for key in keys}
+    settings = {key: experiment_settings(settle, after, None if key == "base" else key)
+                for key in keys}
+    futures = {key: _submit(ctx, names[key], settings[key]) for key in keys}
     diag_names = {"base": "step_response_no_return_base", "x": "step_response_no_return_x"}
-    diag_futures = {} if ctx.quick else {
-        key: _submit(ctx, diag_names[key], experiment_settings(settle, after, NO_RETURN),
-                     step_schedule(None if key == "base" else key, settle))
+    diag_settings = {} if ctx.quick else {
+        key: experiment_settings(settle, after, None if key == "base" else key, NO_RETURN)
         for key in ("base", "x")}
+    diag_futures = {key: _submit(ctx, diag_names[key], st) for key, st in diag_settings.items()}
     runs = {key: f.result() for key, f in futures.items()}
     diag_runs = {key: f.result() for key, f in diag_futures.items()}
     t = runs["base"]["columns"]["time"]
@@ -470,10 +413,9 @@ def run(ctx):
                          f"{1000 * steady_state_com():.1f} / {r['final_com_mm']:.1f}",
                          f"{r['end_zmp_minus_ref_mm']:.1f}"])
 
-    cmds = [repeat_command(names[k], None if k == "base" else k, settle, after) for k in keys]
-    if diag_runs:
-        cmds += [repeat_command(diag_names[k], None if k == "base" else k, settle, after,
-                                NO_RETURN) for k in ("base", "x")]
+    out = str(ctx.campaign.out_dir)
+    cmds = [command_line(settings[k], names[k], out) for k in keys]
+    cmds += [command_line(st, diag_names[k], out) for k, st in diag_settings.items()]
     table = md_table(["axis", "identified T_p [ms]", "model RMS CoM [mm]", "model RMS ZMP [mm]",
                       "RMS CoM, T_p = 50 ms [mm]", "RMS ZMP, T_p = 50 ms [mm]",
                       "RMS of the response CoM [mm]", "RMS of the response ZMP [mm]"], rows)
@@ -544,9 +486,8 @@ def run(ctx):
             f"times the pendulum's time constant 1 / omega_c = "
             f"{math.sqrt(z_c / GRAVITY):.2f} s. The paper's premise that the "
             f"foot torque control lets the CoM move freely (IV-B) needs a much smaller D; "
-            f"an exploratory run with D / 10 (`python -m validation.step_response --settle 2 "
-            f"--after 3.1 --axis x --param foot_damping.D_pitch=40 --param "
-            f"foot_damping.D_roll=15`, not part of this report) made the standing robot rock "
+            f"an exploratory run with D / 10 (`{command_line(SOFT_DAMPING_RUN, 'soft_damping')}`,"
+            f" not part of this report) made the standing robot rock "
             f"on its sole edges (the ZMP swinging by +-0.1 m), so there is no quick parameter "
             f"fix.")
     if any(res[a]["T_p_at_bound"] or abs(res[a]["fit"].params["T_p"] - T_P_PAPER) > 0.005
@@ -584,8 +525,7 @@ Findings:
 
 {chr(10).join(findings)}
 
-Commands (the section's own runner: the master has no timed parameter changes, so the step is
-scheduled by `validation.step_response`):
+Commands (the step is the master's `--param-at`):
 
 ```
 {chr(10).join(cmds)}
@@ -621,30 +561,3 @@ def load_mass() -> float:
     """The model's total mass (kg), robot_model/hrp4c.urdf."""
     from robot_model import load_model
     return float(load_model().mass)
-
-
-def main(argv=None) -> int:
-    """Repeat one run of this section: standing, eq. 24, the p_aux step on `--axis`."""
-    p = argparse.ArgumentParser(prog="python -m validation.step_response", description=main.__doc__)
-    p.add_argument("--settle", type=float, default=FULL["settle"])
-    p.add_argument("--after", type=float, default=FULL["after"])
-    p.add_argument("--axis", choices=("x", "y", "none"), default="x")
-    p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE")
-    p.add_argument("--fmu", type=Path, default=Path("build/HRP4CStabilizer.fmu"))
-    p.add_argument("--out", type=Path, default=Path("build/runs"))
-    p.add_argument("--name", default="step_response")
-    a = p.parse_args(argv)
-    extra = {}
-    for item in a.param:
-        k, v = item.split("=", 1)
-        extra[k] = float(v)
-    axis = None if a.axis == "none" else a.axis
-    result = run_with_schedule(experiment_settings(a.settle, a.after, extra),
-                               step_schedule(axis, a.settle), a.fmu, a.out, a.name)
-    print(master.format_summary(result.summary))
-    print(f"trace: {result.trace_path}")
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

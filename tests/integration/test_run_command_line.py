@@ -1,0 +1,42 @@
+"""The command that validation prints for a run (campaign.command_line) reads back, through the
+run command line, as the same settings: timed parameter changes and standing times included."""
+import argparse
+import shlex
+
+import pytest
+
+from pybullet_host import cli
+from pybullet_host.master import RunSettings
+from validation.campaign import command_line, settings_key
+
+
+def parse(command: str) -> RunSettings:
+    words = shlex.split(command)
+    assert words[:4] == ["python", "-m", "pybullet_host", "run"]
+    p = argparse.ArgumentParser()
+    cli._run_arguments(p)
+    return cli.settings_from(p.parse_args(words[4:]))
+
+
+def test_step_response_run_reads_back():
+    s = RunSettings(scenario="stand", stand_start=2.0, stand_end=3.1,
+                    fmu_parameters={"lipm.mode": 1, "lipm.k_p": -2.67},
+                    parameter_schedule=((2.0, {"lipm.p_aux.x": 0.02}),))
+    back = parse(command_line(s, "x"))
+    assert back.parameter_schedule == ((2.0, {"lipm.p_aux.x": 0.02}),)
+    assert (back.stand_start, back.stand_end) == (2.0, 3.1)
+    assert settings_key(back) == settings_key(s)
+
+
+@pytest.mark.parametrize("text", ["lipm.p_aux.x=0.02", "x:lipm.p_aux.x=0.02", "2:lipm.p_aux.x"])
+def test_param_at_needs_a_time_and_an_assignment(text):
+    with pytest.raises(argparse.ArgumentTypeError, match="--param"):
+        cli.parse_param_at(text)
+
+
+def test_unknown_scheduled_parameter_is_named(fmu_path):
+    from pybullet_host.master import run
+    s = RunSettings(scenario="stand", stand_start=0.1, stand_end=0.1,
+                    parameter_schedule=((0.05, {"lipm.no_such": 1.0}),), progress=False)
+    with pytest.raises(KeyError, match="lipm.no_such"):
+        run(s, fmu_path)
