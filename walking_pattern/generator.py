@@ -164,9 +164,10 @@ def generate(scenario: str = "paper_walk", *, n_steps=None, step_length=None, pe
     com_xy = com_plan.position.copy()
     com_vel, com_acc = com_plan.velocity.copy(), com_plan.acceleration.copy()
     base = np.zeros((n, 6))
-    zmp_errors = []
+    zmp_errors, posture = [], None
     for stage in range(multibody_passes + 1):
-        posture = solver.place_pelvis(com_xy, height, sole_set, tol=com_tolerance)
+        posture = solver.place_pelvis(com_xy, height, sole_set, tol=com_tolerance,
+                                      previous=posture)
         if np.any(posture.ik_status != 0):
             bad = np.flatnonzero(np.any(posture.ik_status != 0, axis=1))
             raise ValueError(f"leg IK unreachable at {bad.size} samples (first t = "

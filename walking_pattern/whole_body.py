@@ -17,18 +17,29 @@ Per sample, given both sole poses (flat, yaw psi_R, psi_L) and the planned horiz
   mass fraction that rides on it, about 0.81, and J changes little with the pose: each
   iteration divides the residual by about 20 on the walks of this project (7 iterations from
   the CoM itself to 1e-10 m). All samples are iterated together, one batch of CasADi calls.
+
+One iteration is one call of ``upright_pelvis_function``: both legs' IK and the whole-body CoM in
+a single CasADi function of the pelvis and sole poses (the non-leg joints are constants), so a
+batch passes 12 numbers a sample in and 17 out instead of the full FK's 48 and 45: converting
+the arrays to and from CasADi was half the generator's time. A second placement along a
+corrected CoM (the multibody stage, generator step 6) starts from the previous posture moved by
+one chord step, which saves the iterations from the CoM itself.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 from scipy.optimize import brentq
 
 from robot_model import load_model
-from robot_model.kinematics import fk
-from robot_model.leg_ik import leg_ik, leg_joint_names
+from robot_model.kinematics import centre_of_mass, link_frames
+from robot_model.leg_ik import leg_ik_function, leg_joint_names
+from robot_model.numpy_call import evaluate
+from robot_model.rotations import rot_z as rot_z_sx
 
 # Joints not set by the IK (rad). Right shoulder roll < 0 and left > 0 turn the arms outwards;
 # elbow pitch < 0 bends the forearms forwards. Every other joint is 0 (the leg joints are then
@@ -104,32 +115,15 @@ class WholeBodySolver:
         self.leg_index = {side: [self.model.joint_index(n) for n in leg_joint_names(SIDE_NAMES[side])]
                           for side in ("R", "L")}
 
-    def joints(self, base_p, base_yaw, soles: Soles):
-        """(q (N, 42), ik_status (N, 2)) for upright pelvis poses (base_p (N, 3), base_yaw (N,))."""
-        n = len(soles)
-        RBt = np.transpose(rot_z(base_yaw), (0, 2, 1))
-        q = np.repeat(self.q_rest[None, :], n, axis=0)
-        status = np.empty((n, 2))
-        for column, (side, p, yaw) in enumerate((("R", soles.p_R, soles.yaw_R),
-                                                 ("L", soles.p_L, soles.yaw_L))):
-            rel_p = np.einsum("nij,nj->ni", RBt, p - base_p)
-            rel_R = rot_z(yaw - base_yaw)             # R_B^T R_sole for upright frames
-            q6, st = leg_ik(SIDE_NAMES[side], rel_p, rel_R)
-            q[:, self.leg_index[side]] = q6
-            status[:, column] = st
-        return q, status
-
-    @staticmethod
-    def base_rpy(base_yaw):
-        base_yaw = np.atleast_1d(base_yaw)
-        return np.column_stack([np.zeros_like(base_yaw), np.zeros_like(base_yaw), base_yaw])
-
-    def com(self, base_p, base_yaw, q):
-        return fk(base_p, self.base_rpy(base_yaw), q).com
-
     def _com_of_pelvis(self, base_p, base_yaw, soles):
-        q, status = self.joints(base_p, base_yaw, soles)
-        return self.com(base_p, base_yaw, q), q, status
+        """(CoM (N, 3), q (N, 42), ik_status (N, 2)) of upright pelvis poses (base_p (N, 3),
+        base_yaw (N,))."""
+        com, q_R, q_L, status = evaluate(upright_pelvis_function(self.model), base_p, base_yaw,
+                                         soles.p_R, soles.yaw_R, soles.p_L, soles.yaw_L)
+        q = np.repeat(self.q_rest[None, :], len(soles), axis=0)
+        q[:, self.leg_index["R"]] = q_R
+        q[:, self.leg_index["L"]] = q_L
+        return com, q, status
 
     def com_jacobian(self, soles: Soles, base_p, step: float = 1e-4) -> np.ndarray:
         """2x2 dc_xy/dp_B,xy at one pose (first sample of `soles`), in the pelvis-yaw frame."""
@@ -146,9 +140,10 @@ class WholeBodySolver:
         return J
 
     def place_pelvis(self, com_xy, height: float, soles: Soles, tol: float = 1e-10,
-                     max_iterations: int = 12) -> Posture:
+                     max_iterations: int = 12, previous: Posture | None = None) -> Posture:
         """Pelvis at `height` with the whole-body CoM horizontally at com_xy (N, 2), to `tol` (m)
-        or after max_iterations chord steps."""
+        or after max_iterations chord steps; from `previous` (a posture of the same soles and
+        height placed for a nearby CoM) moved by one chord step if given, else from the CoM."""
         n = len(soles)
         base_yaw = mean_yaw(soles.yaw_R, soles.yaw_L)
         R2 = rot_z(base_yaw)[:, :2, :2]
@@ -156,6 +151,9 @@ class WholeBodySolver:
         J_inv = np.linalg.inv(self.com_jacobian(soles, base_p))
         # World-frame inverse per sample: R J^-1 R^T.
         J_inv_world = np.einsum("nij,jk,nlk->nil", R2, J_inv, R2)
+        if previous is not None:
+            base_p[:, :2] = previous.base_p[:, :2] + np.einsum(
+                "nij,nj->ni", J_inv_world, com_xy - previous.com[:, :2])
         iterations = 0
         while True:
             com, q, status = self._com_of_pelvis(base_p, base_yaw, soles)
@@ -181,3 +179,29 @@ class WholeBodySolver:
         if com_height_error(low) > 0 or com_height_error(high) < 0:
             raise ValueError(f"z_c = {z_c} m is outside the CoM heights this model can stand at")
         return brentq(com_height_error, low, high, xtol=1e-12)
+
+
+@functools.lru_cache(maxsize=None)
+def upright_pelvis_function(model) -> ca.Function:
+    """(base_p, base_yaw, p_R, yaw_R, p_L, yaw_L) -> (com, q_R, q_L, ik_status): both legs by the
+    analytical IK for an upright pelvis and flat soles (rel_p = R_B^T (p_sole - p_B), rel_R =
+    Rz(yaw_sole - yaw_B)), every other joint at ``relaxed_pose``, and the whole-body CoM of the
+    model file's kinematics for that posture."""
+    base_p, p_R, p_L = (ca.SX.sym(name, 3) for name in ("base_p", "p_R", "p_L"))
+    base_yaw, yaw_R, yaw_L = (ca.SX.sym(name) for name in ("base_yaw", "yaw_R", "yaw_L"))
+    R_B = rot_z_sx(base_yaw)
+    q = [ca.SX(value) for value in relaxed_pose(model)]
+    legs, status = [], []
+    for side, p, yaw in (("R", p_R, yaw_R), ("L", p_L, yaw_L)):
+        name = SIDE_NAMES[side]
+        q6, unreachable = leg_ik_function(name, model)(ca.mtimes(R_B.T, p - base_p),
+                                                     rot_z_sx(yaw - base_yaw))
+        for k, joint in enumerate(leg_joint_names(name)):
+            q[model.joint_index(joint)] = q6[k]
+        legs.append(q6)
+        status.append(unreachable)
+    com = centre_of_mass(model, link_frames(model, base_p, R_B, ca.vertcat(*q)))
+    return ca.Function("upright_pelvis", [base_p, base_yaw, p_R, yaw_R, p_L, yaw_L],
+                       [com, legs[0], legs[1], ca.vertcat(*status)],
+                       ["base_p", "base_yaw", "p_R", "yaw_R", "p_L", "yaw_L"],
+                       ["com", "q_R", "q_L", "ik_status"])
