@@ -23,6 +23,7 @@ enum {
 void controller_reset(ControllerState *s)
 {
     attitude_estimator_reset(&s->attitude);
+    pattern_acceleration_reset(&s->pattern_acc);
     com_velocity_reset(&s->com_vel);
     com_velocity_reset(&s->com_vel_ref);
     s->zmp_ground[0] = s->zmp_ground[1] = 0.0;
@@ -102,10 +103,15 @@ void controller_tick(ControllerState *s, RealVariables *r, IntegerVariables *iv,
         calibration_sample(s, r, base_p, raw_gyro, raw_acc, standing, n_calib, kinematic_rp);
         status |= STATUS_IMU_CALIBRATING;
     }
-    /* 2.1 servo layer: pelvis roll and pitch, from the sensors less their biases */
+    /* 2.1 servo layer: pelvis roll and pitch, from the sensors less their biases; 2.1a the
+     * accelerometer less the pelvis acceleration the pattern plans */
     {
-        double gyro[3], acc[3];
+        double gyro[3], acc[3], a_pattern[3];
         imu_calibration_apply(&s->imu_calibration, raw_gyro, raw_acc, gyro, acc);
+        pattern_acceleration_update(&s->pattern_acc, base_p, dt, g, a_pattern);
+        if (b->estimator_acc_compensation && s->attitude.initialized)
+            pattern_acceleration_compensate(acc, a_pattern, s->attitude.angle[0],
+                                            s->attitude.angle[1], r->ref_base_yaw, acc);
         attitude_estimator_update(&s->attitude, gyro, acc, dt, r->estimator_q_angle,
                                   r->estimator_q_bias, r->estimator_r_acc);
         if (calibrating && s->imu_calibration.done && !s->imu_calibration.acc_rejected)

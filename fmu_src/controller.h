@@ -5,6 +5,7 @@
 
 #include "fmu_variables.h"
 #include "attitude_estimator.h"
+#include "pattern_acceleration.h"
 #include "measurement.h"
 #include "lipm_tracking.h"
 #include "foot_torque_damping.h"
@@ -16,6 +17,7 @@
 
 typedef struct {
     AttitudeEstimator attitude;
+    PatternAcceleration pattern_acc;
     ComVelocity com_vel;           /* measured robot */
     ComVelocity com_vel_ref;       /* pattern */
     double zmp_ground[2];          /* last measurable ZMP, ground frame */

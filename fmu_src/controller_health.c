@@ -13,8 +13,9 @@
 #define MEMBER_SIZE(m) sizeof(((const ControllerState *)0)->m)
 /* The top-level members of ControllerState that state_problem() checks. */
 #define LISTED_SIZE                                                                            \
-    (MEMBER_SIZE(attitude) + MEMBER_SIZE(com_vel) + MEMBER_SIZE(com_vel_ref) +                 \
-     MEMBER_SIZE(zmp_ground) + MEMBER_SIZE(gains) + MEMBER_SIZE(foot) +                        \
+    (MEMBER_SIZE(attitude) + MEMBER_SIZE(pattern_acc) + MEMBER_SIZE(com_vel) +                 \
+     MEMBER_SIZE(com_vel_ref) + MEMBER_SIZE(zmp_ground) + MEMBER_SIZE(gains) +                 \
+     MEMBER_SIZE(foot) +                                                                       \
      MEMBER_SIZE(force_diff) + MEMBER_SIZE(chest) + MEMBER_SIZE(landing) +                      \
      MEMBER_SIZE(ground) + MEMBER_SIZE(imu_calibration) + MEMBER_SIZE(zmp_ref_prev) +           \
      MEMBER_SIZE(fallen) + MEMBER_SIZE(input_rejected) + MEMBER_SIZE(tick))
@@ -83,6 +84,9 @@ const char *controller_state_problem(const ControllerState *s, double *value)
     CHECK_BOUND(attitude.P[0][3], s->attitude.P[0][3] >= COVARIANCE_FLOOR);
     CHECK_BOUND(attitude.P[1][0], s->attitude.P[1][0] >= COVARIANCE_FLOOR);
     CHECK_BOUND(attitude.P[1][3], s->attitude.P[1][3] >= COVARIANCE_FLOOR);
+    /* 2.1a the pattern's last pelvis positions (a restart forgets them) */
+    CHECK_DOUBLES(pattern_acc.p);
+    CHECK_INT(pattern_acc.n, 0, 2);
     /* 2.5 CoM velocities */
     CHECK_DOUBLES(com_vel.prev_com);
     CHECK_DOUBLES(com_vel.prev_sole_p);

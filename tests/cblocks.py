@@ -34,6 +34,10 @@ class AttitudeEstimator(C.Structure):          # attitude_estimator.h
     _fields_ = [("angle", D2), ("bias", D2), ("P", D2x4), ("initialized", C.c_int)]
 
 
+class PatternAcceleration(C.Structure):        # pattern_acceleration.h
+    _fields_ = [("p", D3 * 2), ("n", C.c_int)]
+
+
 class GroundFrame(C.Structure):                # ground_frame.h
     _fields_ = [("o", D3), ("yaw", D)]
 
@@ -102,7 +106,8 @@ class RobotFrames(C.Structure):                # robot_kinematics.h
 
 
 class ControllerState(C.Structure):            # controller.h
-    _fields_ = [("attitude", AttitudeEstimator), ("com_vel", ComVelocity),
+    _fields_ = [("attitude", AttitudeEstimator), ("pattern_acc", PatternAcceleration),
+                ("com_vel", ComVelocity),
                 ("com_vel_ref", ComVelocity), ("zmp_ground", D2), ("gains", LipmGains),
                 ("foot", FootTorqueDamping), ("force_diff", FootForceDifference),
                 ("chest", ChestPosture), ("landing", LandingHeight), ("ground", GroundTilt),
@@ -198,6 +203,10 @@ class CBlocks:
         # attitude_estimator.h
         _sig(lib, "attitude_estimator_reset", vd, P(AttitudeEstimator))
         _sig(lib, "attitude_estimator_update", vd, P(AttitudeEstimator), PD, PD, D, D, D, D)
+        # pattern_acceleration.h
+        _sig(lib, "pattern_acceleration_reset", vd, P(PatternAcceleration))
+        _sig(lib, "pattern_acceleration_update", vd, P(PatternAcceleration), PD, D, D, PD)
+        _sig(lib, "pattern_acceleration_compensate", vd, PD, PD, D, D, D, PD)
         # ground_frame.h
         _sig(lib, "support_phase", C.c_int, C.c_int, C.c_int)
         _sig(lib, "ground_frame_from_soles", vd, C.c_int, P(D3), P(D9), P(GroundFrame))
@@ -327,6 +336,22 @@ class CBlocks:
     def attitude_estimator_update(self, s, gyro, acc, dt, q_angle, q_bias, r_acc):
         self.raw.attitude_estimator_update(C.byref(s), v(3, gyro), v(3, acc), dt, q_angle,
                                            q_bias, r_acc)
+
+    # --- pattern_acceleration.h ---
+    def pattern_acceleration(self):
+        s = PatternAcceleration()
+        self.raw.pattern_acceleration_reset(C.byref(s))
+        return s
+
+    def pattern_acceleration_update(self, s, base_p, dt, a_max):
+        out = D3()
+        self.raw.pattern_acceleration_update(C.byref(s), v(3, base_p), dt, a_max, out)
+        return arr(out)
+
+    def pattern_acceleration_compensate(self, acc, a_world, roll, pitch, yaw):
+        out = D3()
+        self.raw.pattern_acceleration_compensate(v(3, acc), v(3, a_world), roll, pitch, yaw, out)
+        return arr(out)
 
     # --- ground_frame.h ---
     def support_phase(self, cR, cL):

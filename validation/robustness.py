@@ -1,11 +1,13 @@
 """Robustness: the paper's walk (0.265 m / 1.1 s) on flat ground with imperfect sensors and a
-wrong mass model: white sensor noise, IMU bias, F/T sample dropouts (RunSettings.sensor_model,
-seeded) and plant masses scaled against the FMU's nominal model (mass_scale), against the
-nominal run."""
+wrong mass model: white sensor noise, each IMU bias alone and both, F/T sample dropouts
+(RunSettings.sensor_model, seeded), plant masses scaled against the FMU's nominal model
+(mass_scale) and a payload on the chest that the FMU does not know of, against the nominal
+run."""
 from __future__ import annotations
 
 import math
 
+from pybullet_host.plant_model import Payload
 from pybullet_host.sensors import SensorModel
 
 from . import outdoor as od
@@ -15,18 +17,27 @@ from .campaign import Job
 STEPS = 10
 QUICK_STEPS = 4
 SEED = 0
-# (key, label, sensor model, mass scale)
+PAYLOAD_LINK, PAYLOAD_KG = "CHEST_Y_LINK", 5.0
+# (key, label, RunSettings options)
 CASES = [
-    ("nominal", "nominal", None, 1.0),
+    ("nominal", "nominal", {}),
     ("noise", "sensor noise: encoders 1e-4 rad, gyro 0.005 rad/s, acc 0.05 m/s^2, "
               "F/T 1 N / 1 N m (1 sigma)",
-     SensorModel(noise={"q": 1e-4, "gyro": 0.005, "acc": 0.05, "ft": 1.0}, seed=SEED), 1.0),
-    ("imu_bias", "IMU bias: gyro 0.005 rad/s, acc 0.1 m/s^2 on each axis",
-     SensorModel(bias={"gyro": 0.005, "acc": 0.1}, seed=SEED), 1.0),
+     {"sensor_model": SensorModel(noise={"q": 1e-4, "gyro": 0.005, "acc": 0.05, "ft": 1.0},
+                                  seed=SEED)}),
+    ("acc_bias", "accelerometer bias 0.1 m/s^2 on each axis",
+     {"sensor_model": SensorModel(bias={"acc": 0.1}, seed=SEED)}),
+    ("gyro_bias", "gyro bias 0.005 rad/s on each axis",
+     {"sensor_model": SensorModel(bias={"gyro": 0.005}, seed=SEED)}),
+    ("imu_bias", "both IMU biases: gyro 0.005 rad/s, acc 0.1 m/s^2 on each axis",
+     {"sensor_model": SensorModel(bias={"gyro": 0.005, "acc": 0.1}, seed=SEED)}),
     ("ft_dropout", "F/T dropout: 20 % of the samples lost (last value held)",
-     SensorModel(dropout={"ft": 0.2}, seed=SEED), 1.0),
-    ("mass_light", "plant mass -10 % (FMU keeps the nominal mass)", None, 0.9),
-    ("mass_heavy", "plant mass +10 %", None, 1.1),
+     {"sensor_model": SensorModel(dropout={"ft": 0.2}, seed=SEED)}),
+    ("mass_light", "plant mass -10 % (FMU keeps the nominal mass)", {"mass_scale": 0.9}),
+    ("mass_heavy", "plant mass +10 %", {"mass_scale": 1.1}),
+    ("payload_chest", f"{PAYLOAD_KG:g} kg on the chest ({PAYLOAD_LINK}, at its centre of mass; "
+                      "the FMU keeps the model file's mass)",
+     {"payloads": (Payload(PAYLOAD_LINK, PAYLOAD_KG),)}),
 ]
 QUICK_CASES = ("nominal", "noise", "mass_heavy")
 
@@ -36,12 +47,12 @@ def run(ctx: Context) -> Section:
     steps = QUICK_STEPS if quick else STEPS
     cases = [c for c in CASES if not quick or c[0] in QUICK_CASES]
     jobs = [Job(f"robustness_{key}", od.walk_settings(True, None, steps, scenario="walk",
-                                                      sensor_model=sm, mass_scale=ms))
-            for key, _, sm, ms in cases]
+                                                      **options))
+            for key, _, options in cases]
     outs = ctx.campaign.run(jobs, "robustness")
     nominal = outs["robustness_nominal"].summary
     rows, metrics, cmds = [], {}, []
-    for (key, label, _, _), job in zip(cases, jobs):
+    for (key, label, _), job in zip(cases, jobs):
         o = outs[job.name]
         s = o.summary
         z, c = s.get("rms_zmp_error_mm") or {}, s.get("rms_com_error_mm") or {}
@@ -64,12 +75,17 @@ def run(ctx: Context) -> Section:
             v = metrics[k]
             findings.append(f"- {k}: {v['steps_completed']} of {steps} steps"
                             + (f", falls at {v['fall_time']:.2f} s" if v["fell"] else "") + ".")
-    if "imu_bias" in failed:
-        findings.append("- IMU bias: the pelvis attitude estimate (Kalman filter of the gyro and "
-                        "the accelerometer, II-C) is offset by about acc bias / g = 0.01 rad "
-                        "plus what the gyro bias leaves; the chest posture control and the "
-                        "ground frame of the CoM and ZMP act on that estimate. The run does "
-                        "not separate the two biases.")
+    if {"acc_bias", "imu_bias"} & set(failed):
+        findings.append("- Accelerometer bias: the pelvis attitude estimate (Kalman filter of "
+                        "the gyro and the accelerometer, II-C) is offset by about acc bias / g "
+                        "= 0.01 rad, which the filter cannot observe; the chest posture control "
+                        "and the ground frame of the CoM and ZMP act on that estimate. "
+                        "`enable.imu_calibration` measures it while standing (docs/controller.md "
+                        "2.0).")
+    if {"gyro_bias", "imu_bias"} & set(failed):
+        findings.append("- Gyro bias: the Kalman filter estimates it from the accelerometer "
+                        "(docs/controller.md 2.1) with its time constant; until then the "
+                        "attitude estimate drifts by bias x time.")
     if walked:
         findings.append(f"- Walk all {steps} steps: {', '.join(walked)}.")
     for k in walked:
@@ -88,7 +104,8 @@ def run(ctx: Context) -> Section:
 The paper's walk (scenario `walk`: {steps} steps of 0.265 m at 1.1 s) on flat ground,
 stabilizer on, with one imperfection at a time. Sensor noise, bias and dropout by
 `SensorModel` (seed {SEED}: the same noise sequence in every run); mass error by scaling every
-link's mass and inertia of the plant while the FMU keeps the model file's figures. RMS errors:
+link's mass and inertia of the plant, and a payload fixed to the chest, while the FMU keeps the
+model file's figures. RMS errors:
 ground truth against the pattern, up to the fall; the last column is the ZMP RMS x against the
 nominal row.
 
@@ -102,5 +119,5 @@ Commands:
 **Findings.**
 
 """ + "\n".join(findings) + "\n"
-    return Section(title="Robustness: sensor imperfections and mass error", markdown=md,
+    return Section(title="Robustness: sensor imperfections, mass error and payload", markdown=md,
                    metrics=metrics, main_table=main)

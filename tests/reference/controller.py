@@ -31,6 +31,7 @@ from .landing_height import LandingGains, LandingHeight
 from .lipm_tracking import (LipmGains, bounded_correction, preliminary_zmp, third_pole,
                             tracking_zmp)
 from .measurement import ComVelocity, measured_zmp
+from .pattern_acceleration import PatternAcceleration, compensate as compensate_acceleration
 from .posture_start import posture_start_offsets
 from .rotation import R_rpy, Rz, rpy
 from .whole_body_ik import BodyFrames, kinematics, whole_body_ik
@@ -130,6 +131,7 @@ class ReferenceController:
 
     def reset(self):
         self.attitude = AttitudeEstimator()
+        self.pattern_acc = PatternAcceleration()
         self.com_vel = ComVelocity()
         self.com_vel_ref = ComVelocity()
         self.zmp_ground = np.zeros(2)
@@ -218,8 +220,13 @@ class ReferenceController:
                                      P["calibration.max_acc_bias"])
             status |= STATUS_IMU_CALIBRATING
 
-        # 2.1 attitude estimator, on the sensors less their biases
+        # 2.1 attitude estimator, on the sensors less their biases; 2.1a the accelerometer less
+        # the pattern's pelvis acceleration
         gyro, acc = self.imu_calibration.apply(gyro_raw, acc_raw)
+        a_pattern = self.pattern_acc.update(base_p, dt, g)
+        if P["estimator.acc_compensation"] and self.attitude.initialized:
+            acc = compensate_acceleration(acc, a_pattern, self.attitude.angle[0],
+                                          self.attitude.angle[1], base_rpy[2])
         phi, theta = self.attitude.update(gyro, acc, dt, P["estimator.q_angle"],
                                           P["estimator.q_bias"], P["estimator.r_acc"])
         if calibrating and self.imu_calibration.done and not self.imu_calibration.acc_rejected:

@@ -726,12 +726,14 @@ def test_new_blocks_variants(fmu_path, tmp_path, scenario):
     """The IMU calibration over the standing start (yaw 0 there), the ZMP-delay feed-forward,
     tight correction bounds, the force-difference control only in the pattern's double support,
     the swing foot returning to the pattern's orientation, no bumpless start, the pelvis-roll
-    mode of eq. 21; mid-run, a margin and the landing switched off."""
+    mode of eq. 21; mid-run, a margin, the landing and the accelerometer compensation switched
+    off."""
     params = {"enable.imu_calibration": True, "calibration.duration": 0.4, "lipm.T_ff": 0.05,
               "lipm.max_correction.x": 0.02, "lipm.max_correction.y": 0.015,
               "force_diff.in_measured_ds": False, "foot_damping.follow_ground": False,
               "enable.posture_start": False, "force_diff.mode": 0, "zmp.polygon_margin": 0.03}
-    changes = {450: {"zmp.polygon_margin": 0.0}, 560: {"enable.landing": False}}
+    changes = {450: {"zmp.polygon_margin": 0.0}, 560: {"enable.landing": False},
+               590: {"estimator.acc_compensation": False}}
     seen, _ = run_against_reference(fmu_path, tmp_path, scenario, params, changes=changes,
                                     label="new blocks", ticks=620)
     st = [r["diag.status"] for r, _ in seen]
