@@ -17,7 +17,7 @@ from .stats import describe
 CALLS = ("fmi2SetReal", "fmi2SetBoolean", "fmi2DoStep", "fmi2GetReal", "fmi2GetInteger",
          "fmi2GetBoolean")
 # The groups of the requirement; block kinds come from bench/instrument_tick.py.
-GROUP_TITLES = {"estimator": "estimator (2.1)", "fk_com": "FK/CoM x2 (2.2)",
+GROUP_TITLES = {"estimator": "estimator (2.1)", "fk_com": "FK/CoM, both postures (2.2)",
                 "layers": "layers (2.2-2.11 without FK and IK)", "ik": "IK (2.11 whole_body_ik)",
                 "other": "gains check + outputs (2.12)"}
 

@@ -6,8 +6,9 @@ function of controller.c is copied as `static bench_<name>`, and BENCH_MARK() cl
 inserted into bench_controller_tick at the block boundaries the source itself names:
 
   - before each top-level `/* 2.N ...` comment (the sections of docs/controller.md 2);
-  - around each `robot_fk(...)` call (FK/CoM of the pattern and of the measured robot) and the
-    `whole_body_ik(...)` statement (the IK), so these are timed on their own;
+  - around each `robot_fk*(...)` call (`robot_fk_tick`: the FK/CoM of the pattern and of the
+    measured robot, in one call) and the `whole_body_ik(...)` statement (the IK), so these are
+    timed on their own;
   - after `controller_update_calculated(...)` (the gains check) and at the end of the tick.
 
 block_timing.c compares the copy's outputs with the real controller_tick bit for bit, so a
@@ -81,7 +82,7 @@ def instrument(source: str) -> tuple[str, list[tuple[str, str]]]:
         m = _SECTION.match(line)
         if m:
             mark(f"{m.group(1)} {m.group(2).split(';')[0].rstrip()}")
-        call = re.search(r"\b(robot_fk|whole_body_ik)\(", line)
+        call = re.search(r"\b(robot_fk\w*|whole_body_ik)\(", line)
         if call and not line.lstrip().startswith(("/*", "*")):
             j = _statement_end(lines, i)
             stmt = " ".join(s.strip() for s in lines[i:j + 1]).replace("bench_", "")

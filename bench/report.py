@@ -143,7 +143,7 @@ def closing_notes(R: dict, targets) -> list[str]:
     if missed & {"median", "p99"} and fr and bt:
         g = bt["groups_ns"]
         notes.append(
-            f"- doStep: the kinematics bound it: FK/CoM x2 {g['fk_com']['median']:,.0f} ns "
+            f"- doStep: the kinematics bound it: FK/CoM of both postures {g['fk_com']['median']:,.0f} ns "
             f"({_pct(g['fk_com']['share_of_median_sum'])} of the tick) and the IK "
             f"{g['ik']['median']:,.0f} ns ({_pct(g['ik']['share_of_median_sum'])}); estimator and "
             f"layers together {g['estimator']['median'] + g['layers']['median']:,.0f} ns. The p99 "

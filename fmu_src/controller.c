@@ -117,9 +117,8 @@ void controller_tick(ControllerState *s, RealVariables *r, IntegerVariables *iv,
     /* 2.2 frames of the pattern and of the measured robot; the pelvis position and yaw are not
      * sensed, so the measured robot borrows the pattern's: only differences of its positions and
      * ground-frame quantities are used, and these do not depend on them. */
-    const double meas_rpy[3] = {roll, pitch, r->ref_base_yaw};
-    robot_fk(base_p, base_rpy, r->ref_q, &pat_fk);
-    robot_fk(base_p, meas_rpy, r->sensor_q, &meas_fk);
+    const double meas_rp[2] = {roll, pitch};
+    robot_fk_tick(base_p, base_rpy, r->ref_q, meas_rp, r->sensor_q, &pat_fk, &meas_fk);
     const RobotFrames pat = pat_fk, meas = meas_fk;  /* const: ISO C99 passes only const rows */
 
     double chest_rpy[3], chest_rpy_ref[3];

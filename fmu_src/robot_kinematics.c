@@ -6,7 +6,7 @@
 #include "hrp4c_kinematics.h"
 
 #define MAX_ARG 8
-#define MAX_RES 8
+#define MAX_RES 14
 #define MAX_IW 8
 #define MAX_W 256
 
@@ -22,7 +22,7 @@ static int fits(WorkFn work)
 
 int robot_kinematics_check_workspace(void)
 {
-    return fits(hrp4c_fk_work) && fits(hrp4c_leg_ik_right_work) && fits(hrp4c_leg_ik_left_work)
+    return fits(hrp4c_fk_work) && fits(hrp4c_fk_tick_work) && fits(hrp4c_leg_ik_right_work) && fits(hrp4c_leg_ik_left_work)
         && fits(hrp4c_chest_ik_work) && fits(hrp4c_lipm_gains_work) ? 0 : 1;
 }
 
@@ -35,6 +35,20 @@ void robot_fk(const double base_p[3], const double base_rpy[3], const double q[H
     casadi_int iw[MAX_IW];
     casadi_real w[MAX_W];
     hrp4c_fk(arg, res, iw, w, 0);
+}
+
+void robot_fk_tick(const double base_p[3], const double base_rpy[3], const double q_pat[HRP4C_NJ],
+                   const double meas_rp[2], const double q_meas[HRP4C_NJ], RobotFrames *pat,
+                   RobotFrames *meas)
+{
+    const casadi_real *arg[MAX_ARG] = {base_p, base_rpy, q_pat, meas_rp, q_meas};
+    casadi_real *res[MAX_RES] = {pat->pelvis_R, pat->chest_R, pat->sole_p[0], pat->sole_R[0],
+                                 pat->sole_p[1], pat->sole_R[1], pat->com,
+                                 meas->pelvis_R, meas->chest_R, meas->sole_p[0], meas->sole_R[0],
+                                 meas->sole_p[1], meas->sole_R[1], meas->com};
+    casadi_int iw[MAX_IW];
+    casadi_real w[MAX_W];
+    hrp4c_fk_tick(arg, res, iw, w, 0);
 }
 
 int robot_leg_ik(int side, const double rel_p[3], const double rel_R[9], double q6[6])

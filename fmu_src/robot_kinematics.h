@@ -19,6 +19,12 @@ typedef struct {
 void robot_fk(const double base_p[3], const double base_rpy[3], const double q[HRP4C_NJ],
               RobotFrames *out);
 
+/* Both postures of a tick in one call (docs/controller.md 2.2): pat = FK(base_p, base_rpy,
+ * q_pat), meas = FK(base_p, (meas_rp[0], meas_rp[1], base_rpy[2]), q_meas). */
+void robot_fk_tick(const double base_p[3], const double base_rpy[3], const double q_pat[HRP4C_NJ],
+                   const double meas_rp[2], const double q_meas[HRP4C_NJ], RobotFrames *pat,
+                   RobotFrames *meas);
+
 /* Analytical leg IK: sole pose relative to the pelvis (rel_p = R_B^T (p_sole - p_B),
  * rel_R = R_B^T R_sole) -> 6 joints HIP_Y, HIP_R, HIP_P, KNEE_P, ANKLE_P, ANKLE_R.
  * Returns 0 when the pose is reachable, 1 when the nearest reachable solution was returned. */

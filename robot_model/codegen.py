@@ -3,14 +3,16 @@
 Writes, from the model file alone:
 
 - ``DIR/hrp4c_kinematics.c``, ``DIR/hrp4c_kinematics.h``: CasADi-generated C99 (``casadi_int``
-  = ``int``, no mex, no main) of ``hrp4c_fk``, ``hrp4c_leg_ik_right``, ``hrp4c_leg_ik_left``,
-  ``hrp4c_chest_ik``, ``hrp4c_lipm_gains``, each with the CasADi calling convention
+  = ``int``, no mex, no main) of ``hrp4c_fk``, ``hrp4c_fk_tick`` (the lean forward kinematics of
+  ``robot_model.tick_kinematics``: one posture, and both postures of a tick),
+  ``hrp4c_leg_ik_right``, ``hrp4c_leg_ik_left``, ``hrp4c_chest_ik``, ``hrp4c_lipm_gains``, each
+  with the CasADi calling convention
   ``int f(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem)``
   and ``f_work(&sz_arg, &sz_res, &sz_iw, &sz_w)`` (also ``f_SZ_ARG`` ... ``f_SZ_W`` macros).
   Matrices are 9 doubles, column-major.
 - ``DIR/hrp4c_model.h``: the robot figures (``robot_model.model_header``).
 
-Python API: ``kinematics_functions() -> list[casadi.Function]`` (the five, in that order) and
+Python API: ``kinematics_functions() -> list[casadi.Function]`` (the six, in that order) and
 ``generate(out_dir) -> list[Path]``. The output is a pure function of the model file and the
 CasADi version (no dates, no paths), so regenerating gives identical files.
 """
@@ -20,10 +22,10 @@ from pathlib import Path
 import casadi as ca
 
 from .chest_ik import chest_ik_function
-from .kinematics import fk_function
 from .leg_ik import leg_ik_function
 from .lipm_gains import lipm_gains_function
 from .model_header import model_header
+from .tick_kinematics import fk_tick_function, lean_fk_function
 from .urdf_model import load_model
 
 KINEMATICS_NAME = "hrp4c_kinematics"
@@ -49,8 +51,8 @@ UNUSED_PARAMETER_PRAGMA = (
 
 
 def kinematics_functions() -> list:
-    return [fk_function(), leg_ik_function("right"), leg_ik_function("left"),
-            chest_ik_function(), lipm_gains_function()]
+    return [lean_fk_function(), fk_tick_function(), leg_ik_function("right"),
+            leg_ik_function("left"), chest_ik_function(), lipm_gains_function()]
 
 
 def _after_banner(text: str, insert: str) -> str:

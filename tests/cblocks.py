@@ -261,6 +261,7 @@ class CBlocks:
         _sig(lib, "whole_body_ik", C.c_int, PD, P(BodyFrames), P(BodyFrames), PD)
         # robot_kinematics.h
         _sig(lib, "robot_fk", vd, PD, PD, PD, P(RobotFrames))
+        _sig(lib, "robot_fk_tick", vd, PD, PD, PD, PD, PD, P(RobotFrames), P(RobotFrames))
         _sig(lib, "robot_leg_ik", C.c_int, C.c_int, PD, PD, PD)
         _sig(lib, "robot_chest_ik", vd, PD, PD)
         _sig(lib, "robot_lipm_gains", vd, D, D, D, D, D, D, PD)
@@ -563,6 +564,12 @@ class CBlocks:
         out = RobotFrames()
         self.raw.robot_fk(v(3, base_p), v(3, base_rpy), v(NJ, q), C.byref(out))
         return out
+
+    def robot_fk_tick(self, base_p, base_rpy, q_pat, meas_rp, q_meas):
+        pat, meas = RobotFrames(), RobotFrames()
+        self.raw.robot_fk_tick(v(3, base_p), v(3, base_rpy), v(NJ, q_pat), v(2, meas_rp),
+                               v(NJ, q_meas), C.byref(pat), C.byref(meas))
+        return pat, meas
 
     def robot_leg_ik(self, side, rel_p, rel_R):
         out = D6()

@@ -136,6 +136,6 @@ def test_block_timing_copy_matches_the_controller(harness):
 def test_the_instrumented_tick_times_each_block_of_the_requirement():
     _, blocks = instrument_tick.instrument(instrument_tick.CONTROLLER_C.read_text())
     kinds = [k for _, k in blocks]
-    assert kinds.count("fk_com") == 2          # pattern and measured robot
+    assert kinds.count("fk_com") == 1          # pattern and measured robot, one call
     assert kinds.count("ik") == 1 and kinds.count("estimator") == 1
     assert kinds.count("layers") >= 5

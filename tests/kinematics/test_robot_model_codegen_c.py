@@ -67,6 +67,9 @@ def random_inputs(name, model, rng):
     if name == "hrp4c_fk":
         q = rng.uniform(model.lower - 0.5, model.upper + 0.5)
         return [rng.normal(size=3), rng.uniform(-3, 3, 3), q]
+    if name == "hrp4c_fk_tick":
+        q_pat, q_meas = (rng.uniform(model.lower - 0.5, model.upper + 0.5) for _ in range(2))
+        return [rng.normal(size=3), rng.uniform(-3, 3, 3), q_pat, rng.uniform(-3, 3, 2), q_meas]
     if name.startswith("hrp4c_leg_ik"):
         # Reachable and unreachable alike: the clamped branches must agree too.
         return [rng.uniform(-0.9, 0.9, 3), random_rotation(rng)]

@@ -112,6 +112,32 @@ def test_kinematics_shared_with_the_reference(lib, kin):
     assert lib.raw.robot_kinematics_check_workspace() == 0
 
 
+def assert_frames(out, f, what):
+    from cblocks import from9
+    assert_close(from9(out.pelvis_R), f.pelvis_R, f"{what} pelvis_R", BLOCK)
+    assert_close(from9(out.chest_R), f.chest_R, f"{what} chest_R", BLOCK)
+    assert_close(np.ctypeslib.as_array(out.sole_p), [f.sole_R_p, f.sole_L_p], f"{what} sole_p",
+                 BLOCK)
+    for i, R in enumerate((f.sole_R_R, f.sole_L_R)):
+        assert_close(from9(out.sole_R[i]), R, f"{what} sole_R", BLOCK)
+    assert_close(np.array(out.com[:]), f.com, f"{what} com", BLOCK)
+
+
+def test_tick_kinematics_equal_two_calls_of_the_reference_fk(lib, kin):
+    """robot_fk_tick (both postures of a tick, docs/controller.md 2.2) against the reference's
+    FK of each posture: the pattern's, and the measured one with the pattern's yaw."""
+    rng = np.random.default_rng(101)
+    for _ in range(30):
+        q_pat, frames = random_pattern(rng, kin)
+        q_meas, _ = random_pattern(rng, kin)
+        base_rpy = rpy(frames.pelvis_R)
+        meas_rp = rng.uniform(-0.5, 0.5, 2)
+        pat, meas = lib.robot_fk_tick(frames.pelvis_p, base_rpy, q_pat, meas_rp, q_meas)
+        assert_frames(pat, kin.fk(frames.pelvis_p, base_rpy, q_pat), "robot_fk_tick pattern")
+        meas_rpy = [meas_rp[0], meas_rp[1], base_rpy[2]]
+        assert_frames(meas, kin.fk(frames.pelvis_p, meas_rpy, q_meas), "robot_fk_tick measured")
+
+
 def test_nothing_modified_passes_ref_q_bit_for_bit(lib, kin):
     rng = np.random.default_rng(101)
     for k in range(20):
