@@ -2,12 +2,10 @@
 traces have the same `truth.*` columns)."""
 from __future__ import annotations
 
-import math
-
 import mujoco
 import numpy as np
 
-from pybullet_host.ground_truth import GroundTruth
+from pybullet_host.ground_truth import GroundTruth, row_of, tilt_of
 from pybullet_host.rotations import rpy_from_matrix
 
 from .sensors import base_state
@@ -25,9 +23,9 @@ def update_kinematics(plant) -> None:
     mujoco.mj_comVel(m, d)
 
 
-def measure(plant, zmp_height: float | None) -> GroundTruth:
-    """The truth of `plant` (a `mujoco_host.plant.Plant`) now; `zmp_height` as in
-    Plant.ground_truth."""
+def _measure(plant, zmp_height: float | None) -> dict:
+    """The fields of GroundTruth that the trace holds (what `measure` and `measure_row`
+    share)."""
     m, d = plant.model, plant.data
     update_kinematics(plant)
     mujoco.mj_subtreeVel(m, d)
@@ -57,15 +55,31 @@ def measure(plant, zmp_height: float | None) -> GroundTruth:
         points[side] = int(counts[k])
         cop[side] = moments[:, k] / loads[k] if loads[k] > 0 else np.full(3, np.nan)
     other = bool(counts.sum() < len(link))
-    sole_pos = {s: d.xpos[bd].copy() for s, bd in plant._contact_body.items()}
-    sole_R = {s: d.xmat[bd].reshape(3, 3).copy() for s, bd in plant._contact_body.items()}
+    xpos, xmat = d.xpos, d.xmat
+    sole_pos = {s: xpos[bd].copy() for s, bd in bodies.items()}
+    sole_R = {s: xmat[bd].reshape(3, 3).copy() for s, bd in bodies.items()}
+    return dict(t=plant.time, com=com, com_vel=com_vel, body_pos=body_pos, body_R=R_B,
+                body_vel=body_vel, body_omega=omega, pelvis_tilt=tilt_of(R_B), zmp=zmp,
+                contact_force=F, foot_load=load, foot_cop=cop, foot_points=points,
+                sole_pos=sole_pos, sole_R=sole_R, bush=plant.bush_deflection(),
+                other_contact=other)
+
+
+def measure(plant, zmp_height: float | None) -> GroundTruth:
+    """The truth of `plant` (a `mujoco_host.plant.Plant`) now; `zmp_height` as in
+    Plant.ground_truth."""
+    f = _measure(plant, zmp_height)
+    d = plant.data
     return GroundTruth(
-        t=plant.time, com=com, com_vel=com_vel, body_pos=body_pos, body_R=R_B,
-        body_rpy=rpy_from_matrix(R_B), body_vel=body_vel, body_omega=omega,
-        pelvis_tilt=float(math.acos(max(-1.0, min(1.0, R_B[2, 2])))), zmp=zmp,
-        contact_force=F, foot_contact={side: load[side] > 0 for side in "RL"}, foot_load=load,
-        foot_cop=cop, foot_points=points, sole_pos=sole_pos, sole_R=sole_R,
-        bush=plant.bush_deflection(),
+        body_rpy=rpy_from_matrix(f["body_R"]),
+        foot_contact={side: f["foot_load"][side] > 0 for side in "RL"},
         chest_rpy=rpy_from_matrix(d.xmat[plant._chest_body].reshape(3, 3)),
-        other_contact=other, q=d.qpos[plant._qadr].copy(), dq=d.qvel[plant._dadr].copy(),
-        tau=plant.servos.force())
+        q=d.qpos[plant._qadr].copy(), dq=d.qvel[plant._dadr].copy(), tau=plant.servos.force(),
+        **f)
+
+
+def measure_row(plant, zmp_height: float | None, out: np.ndarray) -> None:
+    """The trace row of `measure(plant, zmp_height).to_trace()` written into `out`
+    (`TRUTH_COLUMNS` order)."""
+    f = _measure(plant, zmp_height)
+    row_of(f, plant.data.xmat[plant._chest_body].reshape(3, 3), out)

@@ -24,15 +24,15 @@ from pybullet_host import placement
 from pybullet_host.disturbances import Disturbances, Push
 from pybullet_host.plant import _overridden
 from pybullet_host.plant_description import PlantDescription, plant_description
-from pybullet_host.plant_interface import PlantInterface
+from pybullet_host.plant_interface import SENSOR_SLICES, PlantInterface
 from pybullet_host.rotations import matrix_from_rpy, quaternion_of_matrix, rotation_vector
-from pybullet_host.sensors import SensorModel, SensorReading
+from pybullet_host.sensors import SensorModel
 from pybullet_host.terrain import Flat, Terrain
 from robot_model import URDF_PATH
 
 from . import contact
 from .foot_bush import FootBush
-from .ground_truth import measure, update_kinematics
+from .ground_truth import measure, measure_row, update_kinematics
 from .model import BASE_LINK, build_mjcf
 from .sensors import ForceTorque, base_state
 from .servos import LIMIT_ITERATIONS, VelocityServos
@@ -79,6 +79,7 @@ class Plant(PlantInterface):
         self.physics_dt = float(self.description.physics.dt)
         self.control_dt = float(control_dt)
         self.gravity = float(gravity)
+        self._gravity_vector = np.array([0.0, 0.0, -self.gravity])
         self.solver_iterations = solver_iterations
         self.sensor_model = sensor_model
         self.disturbances = disturbances if disturbances is not None else Disturbances()
@@ -300,18 +301,12 @@ class Plant(PlantInterface):
 
     # --- sensors ----------------------------------------------------------------------------
 
-    def ideal_sensors(self) -> SensorReading:
-        ft = self.ft.read()
-        acc = self._imu_R.T @ (self._imu_acc - np.array([0.0, 0.0, -self.gravity]))
-        return SensorReading(t=self.time, q=self.data.qpos[self._qadr].copy(),
-                             gyro=self._imu_gyro.copy(), acc=acc, ft_R=ft["R"], ft_L=ft["L"])
-
-    def read_sensors(self) -> SensorReading:
-        if self._sensor_cache is None or self._sensor_cache[0] != self._step_count:
-            ideal = self.ideal_sensors()
-            reading = self.sensor_model(ideal) if self.sensor_model is not None else ideal
-            self._sensor_cache = (self._step_count, reading)
-        return self._sensor_cache[1].copy()
+    def _ideal_into(self, out: np.ndarray) -> None:
+        """The ideal sensor vector (`plant_interface.SENSOR_VECTOR` order) into `out`."""
+        out[SENSOR_SLICES["q"]] = self.data.qpos[self._qadr]
+        out[SENSOR_SLICES["gyro"]] = self._imu_gyro
+        out[SENSOR_SLICES["acc"]] = self._imu_R.T @ (self._imu_acc - self._gravity_vector)
+        self.ft.read_into(out, SENSOR_SLICES["ft_R"].start, SENSOR_SLICES["ft_L"].start)
 
     # --- ground truth -----------------------------------------------------------------------
 
@@ -336,6 +331,9 @@ class Plant(PlantInterface):
         gt = measure(self, zmp_height)
         self._truth_cache = (key, gt)
         return gt
+
+    def _measure_row(self, zmp_height: float | None, out: np.ndarray) -> None:
+        measure_row(self, zmp_height, out)
 
     def link_frame(self, name: str):
         """World pose (p, R) of a link's URDF frame at the current state."""

@@ -70,6 +70,12 @@ class VelocityServos:
         self.q_ref = np.zeros(n)
         self._target = np.zeros(n)
         self._vel = np.zeros(n)
+        if self.effort is not None:
+            # The constant parts of the band and of the limit check, computed once (the same
+            # operations, in the same order, as the per-step expressions they replace).
+            self._effort_kv = self.effort / self.kv
+            self._effort_dt = self.effort * self.physics_dt
+            self._limit = (1.0 + LIMIT_TOLERANCE) * self.effort
 
     def command(self) -> None:
         """Set the actuators' velocity targets for the coming physics step."""
@@ -78,10 +84,10 @@ class VelocityServos:
         v = d.qvel[self.dadr]
         dv = self.kp * (self._target - q) / self.physics_dt + self.kd * (self._vel - v)
         if self.effort is not None:
-            M = d.M[self.madr]
-            band = BAND_FACTOR * (self.effort / self.kv + self.effort * self.physics_dt / M)
-            dv = np.clip(dv, -band, band)
-        d.ctrl[:] = v + dv
+            # BAND_FACTOR (effort / kv + effort dt / M), dv clipped to +-band
+            band = BAND_FACTOR * (self._effort_kv + self._effort_dt / d.M[self.madr])
+            np.minimum(np.maximum(dv, -band, out=dv), band, out=dv)
+        np.add(v, dv, out=d.ctrl)
 
     def force(self) -> np.ndarray:
         """N.m, the servo torques the last step applied (its end velocity in kv (v* - v))."""
@@ -91,7 +97,7 @@ class VelocityServos:
         """The joints whose last step applied more than their effort (None: none did)."""
         if self.effort is None:
             return None
-        over = np.abs(self.force()) > (1.0 + LIMIT_TOLERANCE) * self.effort
+        over = np.abs(self.force()) > self._limit
         return over if over.any() else None
 
     def saturate(self, over: np.ndarray, history: dict) -> np.ndarray:

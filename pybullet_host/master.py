@@ -25,7 +25,7 @@ import numpy as np
 
 from .disturbances import Disturbances, GaitPush, Push
 from .plant_description import plant_description
-from .plant_interface import plant_class
+from .plant_interface import SENSOR_SIZE, plant_class
 from .sensors import SensorModel
 from .stabilizer_fmu import StabilizerFMU
 from .terrain import Flat, Terrain
@@ -197,7 +197,6 @@ def _run(s, plant, fmu, pattern, dt, n_ticks, wall0, out_dir, name):
     if unknown:
         raise KeyError(f"parameter_schedule: the FMU has no variable {', '.join(unknown)}")
 
-    n_in = len(fmu.real_inputs)
     joint_names = list(pattern.joint_names)
     sensor_idx = fmu.input_index([f"sensor.q.{j}" for j in joint_names]
                                  + [f"sensor.imu.gyro.{a}" for a in "xyz"]
@@ -213,40 +212,36 @@ def _run(s, plant, fmu, pattern, dt, n_ticks, wall0, out_dir, name):
     if fmu.boolean_inputs != ["ref.contact.R", "ref.contact.L"]:
         raise ValueError(f"unexpected Boolean inputs {fmu.boolean_inputs}")
     cmd_idx = fmu.output_index([f"cmd.q.{j}" for j in joint_names])
-    u = np.zeros(n_in)
+    # The loop's buffers, built once: the FMU's own input buffer (written in place, sent by
+    # set_inputs without a copy), the sensor vector (SENSOR_VECTOR order, as sensor_idx).
+    u = fmu.real_input_buffer
+    u[:] = 0.0
+    sensors = np.empty(SENSOR_SIZE)
 
-    def sensor_vector(r):
-        return np.concatenate([r.q, r.gyro, r.acc, r.ft_R, r.ft_L])
+    truth_columns = list(plant.truth_columns) if s.record_truth else []
+    groups = [["time"], fmu.real_inputs, fmu.boolean_inputs, fmu.real_outputs,
+              fmu.integer_outputs, fmu.boolean_outputs, truth_columns]
+    trace = TraceRecorder([c for g in groups for c in g], n_ticks + 1)
+    # Each group is one block of columns of the row (a slice, no index arrays).
+    _, c_in, c_bin, c_out, c_iout, c_bout, c_truth = trace.blocks([len(g) for g in groups])
 
-    truth0 = plant.ground_truth().to_trace() if s.record_truth else {}
-    columns = (["time"] + fmu.real_inputs + fmu.boolean_inputs + fmu.real_outputs
-               + fmu.integer_outputs + fmu.boolean_outputs + list(truth0))
-    trace = TraceRecorder(columns, n_ticks + 1)
-    c_in = trace.column_index(fmu.real_inputs)
-    c_bin = trace.column_index(fmu.boolean_inputs)
-    c_out = trace.column_index(fmu.real_outputs)
-    c_iout = trace.column_index(fmu.integer_outputs)
-    c_bout = trace.column_index(fmu.boolean_outputs)
-    c_truth = trace.column_index(list(truth0))
-
-    def record(t, booleans, truth):
-        row = trace.row()
+    def record(row, t, booleans, y, yi, yb):
         row[0] = t
         row[c_in] = u
         row[c_bin] = booleans
-        y, yi, yb = fmu.outputs()
         row[c_out] = y
         row[c_iout] = yi
         row[c_bout] = yb
-        if s.record_truth:
-            row[c_truth] = list(truth.values())
 
     # Initialisation: tick 0 on the sensors and the pattern at t = 0.
-    u[sensor_idx] = sensor_vector(plant.read_sensors())
+    u[sensor_idx] = plant.read_sensor_vector(sensors)
     u[ref_idx] = ref_table[0]
     fmu.set_inputs(u, contact_table[0])
     fmu.initialize()
-    record(0.0, contact_table[0], truth0)
+    row = trace.row()
+    if s.record_truth:
+        plant.ground_truth_row(row[c_truth])
+    record(row, 0.0, contact_table[0], *fmu.outputs())
 
     timing = dict.fromkeys(TIMED, 0.0)
     snapshots, pending = [], sorted(s.snapshot_times)
@@ -263,8 +258,7 @@ def _run(s, plant, fmu, pattern, dt, n_ticks, wall0, out_dir, name):
     for k in range(n_ticks):
         t = k * dt
         t0 = clock()
-        reading = plant.read_sensors()
-        u[sensor_idx] = sensor_vector(reading)
+        u[sensor_idx] = plant.read_sensor_vector(sensors)
         u[ref_idx] = ref_table[k + 1]
         t1 = clock()
         fmu.set_inputs(u, contact_table[k + 1])
@@ -273,14 +267,16 @@ def _run(s, plant, fmu, pattern, dt, n_ticks, wall0, out_dir, name):
         t2 = clock()
         fmu.step(t, dt)
         t3 = clock()
-        y, _, _ = fmu.outputs()
-        q_cmd = y[cmd_idx].copy()
+        y, yi, yb = fmu.outputs()
+        q_cmd = y[cmd_idx]
         t4 = clock()
         plant.step(q_cmd)
         t5 = clock()
-        truth = plant.ground_truth().to_trace() if s.record_truth else {}
+        row = trace.row()
+        if s.record_truth:
+            plant.ground_truth_row(row[c_truth])
         t6 = clock()
-        record(t + dt, contact_table[k + 1], truth)
+        record(row, t + dt, contact_table[k + 1], y, yi, yb)
         t7 = clock()
         for name_, a, b in zip(TIMED, (t0, t1, t2, t3, t4, t5, t6), (t1, t2, t3, t4, t5, t6, t7)):
             timing[name_] += b - a

@@ -32,13 +32,13 @@ from . import placement
 from .contact import configure_sole, loaded_contacts
 from .disturbances import Disturbances, Push
 from .foot_compliance import FootBush
-from .ground_truth import GroundTruth, measure
+from .ground_truth import GroundTruth, measure, measure_row
 from .plant_description import PlantDescription, plant_description
-from .plant_interface import PlantInterface
+from .plant_interface import SENSOR_SLICES, PlantInterface
 from .plant_model import FT_JOINT, Payload, build_plant_model
 from .rotations import (cross, matrix_from_rpy, matrix_of_quaternion, quaternion_of_matrix,
                         rotation_vector, rpy_from_matrix)
-from .sensors import SensorModel, SensorReading
+from .sensors import SensorModel
 from .servos import PositionServos
 from .terrain import Flat, Terrain
 
@@ -112,6 +112,7 @@ class Plant(PlantInterface):
         self.physics_dt = float(self.description.physics.dt)
         self.control_dt = float(control_dt)
         self.gravity = float(gravity)
+        self._gravity_vector = np.array([0.0, 0.0, -self.gravity])
         self.solver_iterations = int(self.description.physics.solver_iterations)
         self.sensor_model = sensor_model
         self.disturbances = disturbances if disturbances is not None else Disturbances()
@@ -387,33 +388,22 @@ class Plant(PlantInterface):
         v_imu = np.array(vc) + cross(omega, r)
         return R_B @ self._imu_mount_R, p_imu, v_imu, omega
 
-    def ideal_sensors(self) -> SensorReading:
-        """The sensors without imperfections (the sensor model is not applied)."""
+    def _ideal_into(self, out: np.ndarray) -> None:
+        """The ideal sensor vector (`plant_interface.SENSOR_VECTOR` order) into `out`."""
         states = p.getJointStates(self.robot, self._state_idx, physicsClientId=self.cid)
         n = self.n_joints
-        q = np.fromiter((s[0] for s in states[:n]), float, n)
-        ft = {}
+        out[:n] = np.fromiter((s[0] for s in states[:n]), float, n)
         for side, st in (("R", states[n]), ("L", states[n + 1])):
             r = np.asarray(st[2], float)
             Rf = self._ft_rot[side]
             # PyBullet's reading on the fixed sensor joint is minus the wrench the foot below
             # it transmits (checked against getContactPoints): the ground's wrench less the
             # weight and inertia of what hangs below the sensor (`mass_below_ft`).
-            ft[side] = -np.concatenate([Rf @ r[:3], Rf @ r[3:]])
-        R_imu = self._imu_R
-        gyro = self._imu_gyro
-        acc = R_imu.T @ (self._imu_acc - np.array([0.0, 0.0, -self.gravity]))
-        return SensorReading(t=self.time, q=q, gyro=gyro, acc=acc, ft_R=ft["R"], ft_L=ft["L"])
-
-    def read_sensors(self) -> SensorReading:
-        """What the robot's sensors give now (see sensors.SensorReading for frames and units),
-        through the sensor model if one is set. The model advances once per plant step: reading
-        twice without stepping returns the same sample."""
-        if self._sensor_cache is None or self._sensor_cache[0] != self._step_count:
-            ideal = self.ideal_sensors()
-            reading = self.sensor_model(ideal) if self.sensor_model is not None else ideal
-            self._sensor_cache = (self._step_count, reading)
-        return self._sensor_cache[1].copy()
+            sl = SENSOR_SLICES["ft_" + side]
+            out[sl.start:sl.start + 3] = -(Rf @ r[:3])
+            out[sl.start + 3:sl.stop] = -(Rf @ r[3:])
+        out[SENSOR_SLICES["gyro"]] = self._imu_gyro
+        out[SENSOR_SLICES["acc"]] = self._imu_R.T @ (self._imu_acc - self._gravity_vector)
 
     # --- ground truth -----------------------------------------------------------------------
 
@@ -443,6 +433,9 @@ class Plant(PlantInterface):
         gt = measure(self, zmp_height)
         self._truth_cache = (key, gt)
         return gt
+
+    def _measure_row(self, zmp_height: float | None, out: np.ndarray) -> None:
+        measure_row(self, zmp_height, out)
 
     def com(self) -> np.ndarray:
         """Whole-body centre of mass (world, m)."""

@@ -6,6 +6,12 @@ A plant is one HRP-4C on one terrain, built from the model file and one
 control period (`step`), gives the robot's sensors (`read_sensors`, a `sensors.SensorReading`
 through the plant's sensor model) and the simulator's truth (`ground_truth`, a
 `ground_truth.GroundTruth`: traces and validation only, never the controller).
+
+The master's 5 ms loop takes both as vectors, written into its own buffers:
+`read_sensor_vector` (the reading's groups concatenated, `SENSOR_VECTOR` order) and
+`ground_truth_row` (the values of `ground_truth().to_trace()`, `TRUTH_COLUMNS` order). The
+defaults here go through the objects; the engines' plants override them with the same values
+computed without the per-tick objects.
 """
 from __future__ import annotations
 
@@ -13,7 +19,21 @@ import abc
 
 import numpy as np
 
+from .ground_truth import TRUTH_COLUMNS
+from .sensors import GROUPS, SensorReading
+
 ENGINES = ("pybullet", "mujoco")
+# The sensor vector of `read_sensor_vector`: the SensorReading groups in this order
+# (q 42, gyro 3, acc 3, ft_R 6, ft_L 6), 60 values.
+SENSOR_VECTOR = tuple(GROUPS)
+_ENDS = np.cumsum([GROUPS[g] for g in SENSOR_VECTOR])
+SENSOR_SLICES = {g: slice(int(e - GROUPS[g]), int(e)) for g, e in zip(SENSOR_VECTOR, _ENDS)}
+SENSOR_SIZE = int(_ENDS[-1])
+
+
+def reading_of_vector(t: float, v: np.ndarray):
+    """A `sensors.SensorReading` whose groups are views of the sensor vector `v`."""
+    return SensorReading(t=t, **{g: v[sl] for g, sl in SENSOR_SLICES.items()})
 
 
 class PlantInterface(abc.ABC):
@@ -79,17 +99,68 @@ class PlantInterface(abc.ABC):
     def _run(self, q_cmd: np.ndarray, n: int) -> None:
         """n physics steps with the servos interpolating to q_cmd (clipped, finite)."""
 
-    @abc.abstractmethod
-    def read_sensors(self):
-        """The sensors now, through the sensor model (a `sensors.SensorReading`)."""
+    sensor_model = None
 
     @abc.abstractmethod
+    def _ideal_into(self, out: np.ndarray) -> None:
+        """The ideal sensors now as one vector (SENSOR_VECTOR order) written into `out`."""
+
     def ideal_sensors(self):
-        """The sensors without imperfections."""
+        """The sensors without imperfections (the sensor model is not applied)."""
+        v = np.empty(SENSOR_SIZE)
+        self._ideal_into(v)
+        return reading_of_vector(self.time, v)
+
+    def read_sensors(self):
+        """What the robot's sensors give now (see sensors.SensorReading for frames and units),
+        through the sensor model if one is set. The model advances once per plant step: reading
+        twice without stepping returns the same sample."""
+        if self._sensor_cache is None or self._sensor_cache[0] != self._step_count:
+            ideal = self.ideal_sensors()
+            reading = self.sensor_model(ideal) if self.sensor_model is not None else ideal
+            self._sensor_cache = (self._step_count, reading)
+        return self._sensor_cache[1].copy()
+
+    def read_sensor_vector(self, out: np.ndarray) -> np.ndarray:
+        """`read_sensors()` as one vector written into `out` (SENSOR_SIZE values, the groups
+        in SENSOR_VECTOR order); returns `out`. The same values and the same advance of the
+        sensor model as `read_sensors()`; without a sensor model, no reading object."""
+        if self.sensor_model is None:
+            self._ideal_into(out)
+            return out
+        return self.sensor_vector_of_reading(out)
+
+    def sensor_vector_of_reading(self, out: np.ndarray) -> np.ndarray:
+        """`read_sensor_vector` through the `read_sensors()` object (the reference path)."""
+        r = self.read_sensors()
+        for g, sl in SENSOR_SLICES.items():
+            out[sl] = getattr(r, g)
+        return out
 
     @abc.abstractmethod
     def ground_truth(self, zmp_height: float | None = None):
         """Simulator truth now (a `ground_truth.GroundTruth`)."""
+
+    @abc.abstractmethod
+    def _measure_row(self, zmp_height: float | None, out: np.ndarray) -> None:
+        """The truth row (`truth_columns` order) now, computed into `out`."""
+
+    truth_columns = TRUTH_COLUMNS
+
+    def ground_truth_row(self, out: np.ndarray, zmp_height: float | None = None) -> np.ndarray:
+        """The values of `ground_truth(zmp_height).to_trace()` written into `out` (in
+        `truth_columns` order), without a GroundTruth and its dict unless this step's
+        GroundTruth is at hand; returns `out`."""
+        cache = self._truth_cache
+        if cache is not None and cache[0] == (self._step_count, zmp_height):
+            return self.truth_row_of_dict(out, zmp_height)
+        self._measure_row(zmp_height, out)
+        return out
+
+    def truth_row_of_dict(self, out: np.ndarray, zmp_height: float | None = None) -> np.ndarray:
+        """`ground_truth_row` through `ground_truth().to_trace()` (the reference path)."""
+        out[:] = list(self.ground_truth(zmp_height).to_trace().values())
+        return out
 
     @abc.abstractmethod
     def fallen(self, min_height: float = 0.45, max_tilt: float = 0.5, truth=None) -> bool:

@@ -1,6 +1,10 @@
 """The stabilizer FMU as the co-simulation master drives it: fmpy's low-level FMU2Slave with
 value references looked up once from modelDescription.xml, and preallocated ctypes buffers so
-that setting ~150 inputs and reading ~100 outputs every 5 ms costs one C call each way."""
+that setting ~150 inputs and reading ~100 outputs every 5 ms costs one C call per FMI type.
+The hot path (set_inputs, step, outputs) calls the FMU's ctypes functions as fmpy loaded them
+(argument types set), past fmpy's per-call Python wrapper (its call logger is never set
+here), with the status checked as fmpy checks it; the master writes its inputs straight into
+the input buffer (`real_input_buffer`)."""
 from __future__ import annotations
 
 import ctypes
@@ -11,10 +15,8 @@ from pathlib import Path
 
 import numpy as np
 from fmpy import extract, read_model_description
-from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
-                       fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2OK,
-                       fmi2Warning)
+                       fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2Warning)
 
 JOINT_INPUT_PREFIXES = ("sensor.q.", "ref.q.")
 
@@ -86,6 +88,20 @@ class StabilizerFMU:
         self.slave.enterInitializationMode()
         if parameters:
             self.set_parameters(parameters)
+        f, c = self.slave._functions, self.slave.component
+        # (function, its fixed arguments) of each hot-path call.
+        self._hot_set = [(f["fmi2SetReal"], (c, self._in_real.vrs, len(self.real_inputs),
+                                             self._in_real.values)),
+                         (f["fmi2SetBoolean"], (c, self._in_bool.vrs, len(self.boolean_inputs),
+                                                self._in_bool.values))]
+        self._hot_get = [(f["fmi2GetReal"], (c, self._out_real.vrs, len(self.real_outputs),
+                                             self._out_real.values)),
+                         (f["fmi2GetInteger"], (c, self._out_int.vrs, len(self.integer_outputs),
+                                                self._out_int.values)),
+                         (f["fmi2GetBoolean"], (c, self._out_bool.vrs,
+                                                len(self.boolean_outputs), self._out_bool.values))]
+        self._do_step = f["fmi2DoStep"]
+        self._component = c
 
     def _make_callbacks(self):
         """Keep this instance's log messages. The FMU formats its messages itself and passes
@@ -152,37 +168,32 @@ class StabilizerFMU:
         position = {n: i for i, n in enumerate(self.real_outputs)}
         return np.array([position[n] for n in names], dtype=int)
 
+    @property
+    def real_input_buffer(self) -> np.ndarray:
+        """The Real inputs' buffer (`real_inputs` order), a NumPy view that `set_inputs`
+        sends: a master that writes its inputs here passes it back to skip the copy."""
+        return self._in_real.array
+
     def set_inputs(self, real_values: np.ndarray, booleans: np.ndarray):
         """All Real inputs (in `real_inputs` order) and Boolean inputs (in `boolean_inputs`)."""
-        self._in_real.array[:] = real_values
+        if real_values is not self._in_real.array:
+            self._in_real.array[:] = real_values
         self._in_bool.array[:] = booleans
-        s = self.slave
-        self._call(s.fmi2SetReal, s.component, self._in_real.vrs, len(self.real_inputs),
-                   self._in_real.values)
-        self._call(s.fmi2SetBoolean, s.component, self._in_bool.vrs, len(self.boolean_inputs),
-                   self._in_bool.values)
+        for function, args in self._hot_set:
+            self._check(function(*args))
 
     def step(self, t: float, h: float):
-        self._call(self.slave.fmi2DoStep, self.slave.component, t, h, 1)
+        self._check(self._do_step(self._component, t, h, 1))
 
     def outputs(self):
         """(real outputs, integer outputs, boolean outputs) as NumPy views of the buffers:
         copy them if you keep them past the next call."""
-        s = self.slave
-        self._call(s.fmi2GetReal, s.component, self._out_real.vrs, len(self.real_outputs),
-                   self._out_real.values)
-        self._call(s.fmi2GetInteger, s.component, self._out_int.vrs, len(self.integer_outputs),
-                   self._out_int.values)
-        self._call(s.fmi2GetBoolean, s.component, self._out_bool.vrs, len(self.boolean_outputs),
-                   self._out_bool.values)
+        for function, args in self._hot_get:
+            self._check(function(*args))
         return self._out_real.array, self._out_int.array, self._out_bool.array
 
-    def _call(self, function, *args):
-        """An FMI call; a status worse than fmi2Warning raises FmuError with the FMU's last
-        log messages (fmpy's own wrapper raises FMICallException without them)."""
-        try:
-            status = function(*args)
-        except FMICallException as e:
-            raise FmuError(f"{e}: " + " | ".join(self.log[-5:])) from None
-        if status not in (fmi2OK, fmi2Warning):
+    def _check(self, status):
+        """A status worse than fmi2Warning raises FmuError with the FMU's last log messages
+        (fmpy's own wrapper would raise FMICallException without them)."""
+        if status > fmi2Warning:
             raise FmuError(f"status {status}: " + " | ".join(self.log[-5:]))

@@ -28,6 +28,14 @@ class TraceRecorder:
         position = {c: i for i, c in enumerate(self.columns)}
         return np.array([position[c] for c in names], dtype=int)
 
+    def blocks(self, sizes) -> list[slice]:
+        """The columns cut into consecutive blocks of these sizes, as slices of a row (a
+        master writes each group of values into its block in one copy)."""
+        if sum(sizes) != len(self.columns):
+            raise ValueError(f"blocks of {sum(sizes)} columns for {len(self.columns)}")
+        ends = np.cumsum([0] + list(sizes))
+        return [slice(int(a), int(b)) for a, b in zip(ends[:-1], ends[1:])]
+
     def row(self) -> np.ndarray:
         """The next row to fill (a view); rows beyond the capacity grow the buffer."""
         if self.n == len(self._data):
