@@ -5,8 +5,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from pybullet_host.ground_truth import GroundTruth, row_of, tilt_of
-from pybullet_host.rotations import rpy_from_matrix
+from pybullet_host.ground_truth import SIDE0, TRUTH_COLUMNS, GroundTruth, rpy_into, tilt_of
 
 from .sensors import base_state
 
@@ -23,16 +22,21 @@ def update_kinematics(plant) -> None:
     mujoco.mj_comVel(m, d)
 
 
-def _measure(plant, zmp_height: float | None) -> dict:
-    """The fields of GroundTruth that the trace holds (what `measure` and `measure_row`
-    share)."""
+def measure_row(plant, zmp_height: float | None, out: np.ndarray) -> tuple:
+    """The trace row of `measure(plant, zmp_height).to_trace()` computed into `out`
+    (`TRUTH_COLUMNS` order); returns the frames the row holds as angles, (R of the BODY,
+    {side: R of the sole}), views of the data."""
     m, d = plant.model, plant.data
     update_kinematics(plant)
     mujoco.mj_subtreeVel(m, d)
     b = plant._base_body
-    com = d.subtree_com[b].copy()
-    com_vel = d.subtree_linvel[b].copy()
+    out[0] = plant.time
+    out[1:4] = d.subtree_com[b]
+    out[4:7] = d.subtree_linvel[b]
     body_pos, R_B, body_vel, omega = base_state(d)
+    out[7:10] = body_pos
+    out[10:13] = body_vel
+    out[13:16] = omega
 
     ct = plant.contacts()
     P, Fc, fn, link = ct["point"], ct["force"], ct["normal"], ct["link"]
@@ -41,45 +45,45 @@ def _measure(plant, zmp_height: float | None) -> dict:
     M = (P[:, _YZX] * Fc[:, _ZXY] - P[:, _ZXY] * Fc[:, _YZX]).sum(axis=0)
     if len(fn) and F[2] > 0:
         h = float(fn @ P[:, 2] / fn.sum()) if zmp_height is None else float(zmp_height)
-        zmp = np.array([(h * F[0] - M[1]) / F[2], (M[0] + h * F[1]) / F[2], h])
+        out[16] = (h * F[0] - M[1]) / F[2]
+        out[17] = (M[0] + h * F[1]) / F[2]
+        out[18] = h
     else:
-        zmp = np.full(3, np.nan)
-    load, cop, points = {}, {}, {}
-    bodies = plant._contact_body
+        out[16:19] = np.nan
+    out[19:22] = F
+    rpy_into(out, 22, R_B)
+    xpos, xmat = d.xpos, d.xmat
+    rpy_into(out, 25, xmat[plant._chest_body])
+    out[28] = tilt_of(R_B)
     on = link[:, None] == plant._contact_body_array[None, :]      # (n, 2): R, L
-    loads = fn @ on
+    loads = (fn @ on).tolist()
     counts = on.sum(axis=0)
     moments = (fn[:, None] * P).T @ on                              # (3, 2)
-    for k, side in enumerate(bodies):
-        load[side] = float(loads[k])
-        points[side] = int(counts[k])
-        cop[side] = moments[:, k] / loads[k] if loads[k] > 0 else np.full(3, np.nan)
-    other = bool(counts.sum() < len(link))
-    xpos, xmat = d.xpos, d.xmat
-    sole_pos = {s: xpos[bd].copy() for s, bd in bodies.items()}
-    sole_R = {s: xmat[bd].reshape(3, 3).copy() for s, bd in bodies.items()}
-    return dict(t=plant.time, com=com, com_vel=com_vel, body_pos=body_pos, body_R=R_B,
-                body_vel=body_vel, body_omega=omega, pelvis_tilt=tilt_of(R_B), zmp=zmp,
-                contact_force=F, foot_load=load, foot_cop=cop, foot_points=points,
-                sole_pos=sole_pos, sole_R=sole_R, bush=plant.bush_deflection(),
-                other_contact=other)
+    bush = plant.bush_deflection()
+    sole_R = {}
+    for k, (side, bd) in enumerate(plant._contact_body.items()):
+        i = SIDE0[side]
+        out[i] = loads[k] > 0
+        out[i + 1] = loads[k]
+        out[i + 2] = counts[k]
+        if loads[k] > 0:
+            out[i + 3:i + 6] = moments[:, k] / loads[k]
+        else:
+            out[i + 3:i + 6] = np.nan
+        out[i + 6:i + 9] = xpos[bd]
+        sole_R[side] = R = xmat[bd].reshape(3, 3)
+        rpy_into(out, i + 9, R)
+        out[i + 12:i + 15] = bush[side]
+    out[59] = counts.sum() < len(link)
+    return R_B, sole_R
 
 
 def measure(plant, zmp_height: float | None) -> GroundTruth:
     """The truth of `plant` (a `mujoco_host.plant.Plant`) now; `zmp_height` as in
     Plant.ground_truth."""
-    f = _measure(plant, zmp_height)
+    row = np.empty(len(TRUTH_COLUMNS))
+    R_B, sole_R = measure_row(plant, zmp_height, row)
     d = plant.data
-    return GroundTruth(
-        body_rpy=rpy_from_matrix(f["body_R"]),
-        foot_contact={side: f["foot_load"][side] > 0 for side in "RL"},
-        chest_rpy=rpy_from_matrix(d.xmat[plant._chest_body].reshape(3, 3)),
-        q=d.qpos[plant._qadr].copy(), dq=d.qvel[plant._dadr].copy(), tau=plant.servos.force(),
-        **f)
-
-
-def measure_row(plant, zmp_height: float | None, out: np.ndarray) -> None:
-    """The trace row of `measure(plant, zmp_height).to_trace()` written into `out`
-    (`TRUTH_COLUMNS` order)."""
-    f = _measure(plant, zmp_height)
-    row_of(f, plant.data.xmat[plant._chest_body].reshape(3, 3), out)
+    return GroundTruth.from_row(row, R_B, {s: R.copy() for s, R in sole_R.items()},
+                                q=d.qpos[plant._qadr].copy(), dq=d.qvel[plant._dadr].copy(),
+                                tau=plant.servos.force())

@@ -87,6 +87,24 @@ class GroundTruth:
         out["truth.other_contact"] = float(self.other_contact)
         return out
 
+    @classmethod
+    def from_row(cls, row: np.ndarray, body_R, sole_R: dict, q, dq, tau) -> "GroundTruth":
+        """The GroundTruth of a truth row (`TRUTH_COLUMNS` order) and the fields the row does
+        not hold; its `to_trace()` gives the row's values."""
+        sides = {s: row[i:i + SIDE] for s, i in SIDE0.items()}
+        return cls(
+            t=float(row[0]), com=row[1:4].copy(), com_vel=row[4:7].copy(),
+            body_pos=row[7:10].copy(), body_R=body_R, body_rpy=row[22:25].copy(),
+            body_vel=row[10:13].copy(), body_omega=row[13:16].copy(),
+            pelvis_tilt=float(row[28]), zmp=row[16:19].copy(), contact_force=row[19:22].copy(),
+            foot_contact={s: bool(v[0]) for s, v in sides.items()},
+            foot_load={s: float(v[1]) for s, v in sides.items()},
+            foot_cop={s: v[3:6].copy() for s, v in sides.items()},
+            foot_points={s: int(v[2]) for s, v in sides.items()},
+            sole_pos={s: v[6:9].copy() for s, v in sides.items()}, sole_R=sole_R,
+            bush={s: v[12:15].copy() for s, v in sides.items()}, chest_rpy=row[25:28].copy(),
+            other_contact=bool(row[59]), q=q, dq=dq, tau=tau)
+
 
 def _truth_columns() -> tuple:
     """The names of `GroundTruth.to_trace`, in its order."""
@@ -107,37 +125,18 @@ def _truth_columns() -> tuple:
 
 
 # The trace's truth columns (the keys of GroundTruth.to_trace, in order), and the layout of the
-# row that `fill_row` writes: the first 28 values after truth.t are 3-vectors, then per sole 15.
+# row: after truth.t, 3-vectors up to the pelvis tilt (28), then 15 values per sole from SIDE0.
 TRUTH_COLUMNS = _truth_columns()
-_SIDE = 15
-_SIDE0 = {"R": 29, "L": 29 + _SIDE}
+SIDE = 15
+SIDE0 = {"R": 29, "L": 29 + SIDE}
 
 
-def fill_row(out: np.ndarray, t: float, com, com_vel, body_pos, body_vel, omega, zmp, force,
-             body_R, chest_R, pelvis_tilt: float, load: dict, points: dict, cop: dict,
-             sole_pos: dict, sole_R: dict, bush: dict, other: bool) -> None:
-    """Write the truth row (`TRUTH_COLUMNS` order, the values of `GroundTruth.to_trace`) into
-    `out`: the vector path of the master's trace, without the per-tick dict."""
-    out[0] = t
-    out[1:4] = com
-    out[4:7] = com_vel
-    out[7:10] = body_pos
-    out[10:13] = body_vel
-    out[13:16] = omega
-    out[16:19] = zmp
-    out[19:22] = force
-    out[22:25] = rpy_from_matrix(body_R)
-    out[25:28] = rpy_from_matrix(chest_R)
-    out[28] = pelvis_tilt
-    for s, i in _SIDE0.items():
-        out[i] = load[s] > 0
-        out[i + 1] = load[s]
-        out[i + 2] = points[s]
-        out[i + 3:i + 6] = cop[s]
-        out[i + 6:i + 9] = sole_pos[s]
-        out[i + 9:i + 12] = rpy_from_matrix(sole_R[s])
-        out[i + 12:i + 15] = bush[s]
-    out[59] = other
+def rpy_into(out: np.ndarray, i: int, R) -> None:
+    """`rpy_from_matrix(R)` written into out[i:i + 3]."""
+    r = R.ravel().tolist()
+    out[i] = math.atan2(r[7], r[8])
+    out[i + 1] = math.atan2(-r[6], math.hypot(r[7], r[8]))
+    out[i + 2] = math.atan2(r[3], r[0])
 
 
 def tilt_of(R) -> float:
@@ -145,9 +144,10 @@ def tilt_of(R) -> float:
     return float(math.acos(max(-1.0, min(1.0, R[2, 2]))))
 
 
-def _measure(plant, zmp_height: float | None) -> tuple:
-    """What both `measure` and `measure_row` read: (fields of GroundTruth shared by the trace,
-    the link states)."""
+def measure_row(plant, zmp_height: float | None, out: np.ndarray) -> tuple:
+    """The trace row of `measure(plant, zmp_height).to_trace()` computed into `out`
+    (`TRUTH_COLUMNS` order); returns the frames the row holds as angles, (R of the BODY,
+    {side: R of the sole})."""
     cid, rob = plant.cid, plant.robot
     c, qc = p.getBasePositionAndOrientation(rob, physicsClientId=cid)
     vc, wc = p.getBaseVelocity(rob, physicsClientId=cid)
@@ -156,70 +156,60 @@ def _measure(plant, zmp_height: float | None) -> tuple:
     n = len(lss) + 1
     coms = np.fromiter(chain(c, *(ls[0] for ls in lss)), float, 3 * n).reshape(n, 3)
     vels = np.fromiter(chain(vc, *(ls[6] for ls in lss)), float, 3 * n).reshape(n, 3)
-    com = plant._mass @ coms / plant.mass
-    com_vel = plant._mass @ vels / plant.mass
+    out[0] = plant.time
+    out[1:4] = plant._mass @ coms / plant.mass
+    out[4:7] = plant._mass @ vels / plant.mass
     R_B = matrix_of_quaternion(qc) @ plant._base_Ri.T
     omega = np.array(wc)
     r = R_B @ plant._base_c
-    body_pos = np.array(c) - r
-    body_vel = np.array(vc) - cross(omega, r)
+    out[7:10] = np.array(c) - r
+    out[10:13] = np.array(vc) - cross(omega, r)
+    out[13:16] = omega
 
     ct = loaded_contacts(cid, rob, plant.terrain_ids)
-    F = ct["force"].sum(axis=0)
-    P, Fc = ct["point"], ct["force"]
+    P, Fc, fn, link = ct["point"], ct["force"], ct["normal"], ct["link"]
+    F = Fc.sum(axis=0)
     M = np.array([P[:, 1] @ Fc[:, 2] - P[:, 2] @ Fc[:, 1], P[:, 2] @ Fc[:, 0] - P[:, 0] @ Fc[:, 2],
                   P[:, 0] @ Fc[:, 1] - P[:, 1] @ Fc[:, 0]])  # sum of p x f
-    fn = ct["normal"]
     if len(fn) and F[2] > 0:
-        h = float(fn @ ct["point"][:, 2] / fn.sum()) if zmp_height is None else float(zmp_height)
-        zmp = np.array([(h * F[0] - M[1]) / F[2], (M[0] + h * F[1]) / F[2], h])
+        h = float(fn @ P[:, 2] / fn.sum()) if zmp_height is None else float(zmp_height)
+        out[16] = (h * F[0] - M[1]) / F[2]
+        out[17] = (M[0] + h * F[1]) / F[2]
+        out[18] = h
     else:
-        zmp = np.full(3, np.nan)
-    load, cop, points = {}, {}, {}
+        out[16:19] = np.nan
+    out[19:22] = F
+    rpy_into(out, 22, R_B)
+    rpy_into(out, 25, matrix_of_quaternion(lss[plant._chest_idx][5]))
+    out[28] = tilt_of(R_B)
+    bush = plant.bush_deflection()
+    sole_R = {}
     for side, l in plant._contact_idx.items():
-        mask = ct["link"] == l
-        load[side] = float(fn[mask].sum())
-        points[side] = int(mask.sum())
-        cop[side] = (fn[mask] @ ct["point"][mask] / load[side]) if load[side] > 0 \
-            else np.full(3, np.nan)
-    soles = set(plant._contact_idx.values())
-    other = any(l not in soles for l in ct["link"].tolist())
-
-    sole_pos, sole_R = {}, {}
-    for s, l in plant._contact_idx.items():
+        i = SIDE0[side]
+        mask = link == l
+        load = float(fn[mask].sum())
+        out[i] = load > 0
+        out[i + 1] = load
+        out[i + 2] = int(mask.sum())
+        if load > 0:
+            out[i + 3:i + 6] = fn[mask] @ P[mask] / load
+        else:
+            out[i + 3:i + 6] = np.nan
         ls = lss[l]  # plant._links == range(n): link l is at position l
-        sole_pos[s] = np.array(ls[4])
-        sole_R[s] = matrix_of_quaternion(ls[5])
-    fields = dict(t=plant.time, com=com, com_vel=com_vel, body_pos=body_pos, body_R=R_B,
-                  body_vel=body_vel, body_omega=omega, pelvis_tilt=tilt_of(R_B), zmp=zmp,
-                  contact_force=F, foot_load=load, foot_cop=cop, foot_points=points,
-                  sole_pos=sole_pos, sole_R=sole_R, bush=plant.bush_deflection(),
-                  other_contact=other)
-    return fields, lss
+        out[i + 6:i + 9] = ls[4]
+        sole_R[side] = R = matrix_of_quaternion(ls[5])
+        rpy_into(out, i + 9, R)
+        out[i + 12:i + 15] = bush[side]
+    soles = set(plant._contact_idx.values())
+    out[59] = any(k not in soles for k in link.tolist())
+    return R_B, sole_R
 
 
 def measure(plant, zmp_height: float | None) -> GroundTruth:
     """The truth of `plant` (a `plant.Plant`) now; `zmp_height` as in Plant.ground_truth."""
-    f, lss = _measure(plant, zmp_height)
+    row = np.empty(len(TRUTH_COLUMNS))
+    R_B, sole_R = measure_row(plant, zmp_height, row)
     states = p.getJointStates(plant.robot, plant._joint_idx, physicsClientId=plant.cid)
-    return GroundTruth(
-        body_rpy=rpy_from_matrix(f["body_R"]),
-        foot_contact={side: f["foot_load"][side] > 0 for side in "RL"},
-        chest_rpy=rpy_from_matrix(matrix_of_quaternion(lss[plant._chest_idx][5])),
-        q=np.array([s[0] for s in states]), dq=np.array([s[1] for s in states]),
-        tau=np.array([s[3] for s in states]), **f)
-
-
-def row_of(f: dict, chest_R, out: np.ndarray) -> None:
-    """`fill_row` from the shared fields of GroundTruth (`_measure`'s dict)."""
-    fill_row(out, f["t"], f["com"], f["com_vel"], f["body_pos"], f["body_vel"],
-             f["body_omega"], f["zmp"], f["contact_force"], f["body_R"], chest_R,
-             f["pelvis_tilt"], f["foot_load"], f["foot_points"], f["foot_cop"], f["sole_pos"],
-             f["sole_R"], f["bush"], f["other_contact"])
-
-
-def measure_row(plant, zmp_height: float | None, out: np.ndarray) -> None:
-    """The trace row of `measure(plant, zmp_height).to_trace()` written into `out`
-    (`TRUTH_COLUMNS` order), without the joint states and the dicts the trace does not hold."""
-    f, lss = _measure(plant, zmp_height)
-    row_of(f, matrix_of_quaternion(lss[plant._chest_idx][5]), out)
+    return GroundTruth.from_row(row, R_B, sole_R, q=np.array([s[0] for s in states]),
+                                dq=np.array([s[1] for s in states]),
+                                tau=np.array([s[3] for s in states]))

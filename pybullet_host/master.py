@@ -11,6 +11,14 @@ Every control period dt (5 ms) the master, which owns time,
   5. records every FMU input and output and the simulator's ground truth (never given to the
      FMU) in one trace row.
 A fall (pelvis too low or tilted) ends the run cleanly; the fall time goes to the summary.
+
+The loop works on buffers built once (issue 11, item 4: a master that keeps up with a fast
+engine): the plant writes its sensors into one vector (`read_sensor_vector`) that goes into the
+FMU's own ctypes input buffer in place, the FMI calls are the FMU's ctypes functions with
+prebuilt value-reference and value arrays (`StabilizerFMU`), the outputs are read once per
+tick, the plant writes its ground truth straight into the trace row (`ground_truth_row`, no
+per-tick GroundTruth or dict) and the row's other blocks are single slice copies. The phases
+are timed (TIMED) for the summary's "per 5 ms period" line and `make bench`.
 """
 from __future__ import annotations
 
