@@ -44,15 +44,16 @@ class ForceTorque:
     def __init__(self, data, adr: dict):
         self.data = data
         self.adr = dict(adr)
-
         self._R, self._L = self.adr["R"], self.adr["L"]
 
     def read(self) -> dict:
+        """{side: the sensor-convention wrench (6,)}."""
         s = self.data.sensordata
         return {side: -np.array(s[a:a + 6]) for side, a in self.adr.items()}
 
     def read_into(self, out: np.ndarray, at_R: int, at_L: int) -> None:
-        """`read()`'s wrenches written into out[at_R:at_R + 6] and out[at_L:at_L + 6]."""
+        """`read()`'s wrenches written into out[at_R:at_R + 6] and out[at_L:at_L + 6] (the
+        plant's sensor vector)."""
         s = self.data.sensordata
         np.negative(s[self._R:self._R + 6], out=out[at_R:at_R + 6])
         np.negative(s[self._L:self._L + 6], out=out[at_L:at_L + 6])

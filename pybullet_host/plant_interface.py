@@ -9,9 +9,13 @@ through the plant's sensor model) and the simulator's truth (`ground_truth`, a
 
 The master's 5 ms loop takes both as vectors, written into its own buffers:
 `read_sensor_vector` (the reading's groups concatenated, `SENSOR_VECTOR` order) and
-`ground_truth_row` (the values of `ground_truth().to_trace()`, `TRUTH_COLUMNS` order). The
-defaults here go through the objects; the engines' plants override them with the same values
-computed without the per-tick objects.
+`ground_truth_row` (the values of `ground_truth().to_trace()`, `TRUTH_COLUMNS` order). An
+engine's plant computes both into a vector (`_ideal_into`, `_measure_row`), and the objects
+are built from those vectors (`ideal_sensors`, `read_sensors` here; `GroundTruth.from_row`);
+`sensor_vector_of_reading` and `truth_row_of_dict` are the same vectors through the objects,
+the reference paths of the tests. A plant keeps `_step_count` (physics steps), and the caches
+`_sensor_cache` (the reading of a step, so the sensor model advances once per step) and
+`_truth_cache` (the GroundTruth of a step).
 """
 from __future__ import annotations
 
