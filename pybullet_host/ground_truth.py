@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from itertools import chain
 
 import numpy as np
 import pybullet as p
@@ -86,59 +87,129 @@ class GroundTruth:
         out["truth.other_contact"] = float(self.other_contact)
         return out
 
+    @classmethod
+    def from_row(cls, row: np.ndarray, body_R, sole_R: dict, q, dq, tau) -> "GroundTruth":
+        """The GroundTruth of a truth row (`TRUTH_COLUMNS` order) and the fields the row does
+        not hold; its `to_trace()` gives the row's values."""
+        sides = {s: row[i:i + SIDE] for s, i in SIDE0.items()}
+        return cls(
+            t=float(row[0]), com=row[1:4].copy(), com_vel=row[4:7].copy(),
+            body_pos=row[7:10].copy(), body_R=body_R, body_rpy=row[22:25].copy(),
+            body_vel=row[10:13].copy(), body_omega=row[13:16].copy(),
+            pelvis_tilt=float(row[28]), zmp=row[16:19].copy(), contact_force=row[19:22].copy(),
+            foot_contact={s: bool(v[0]) for s, v in sides.items()},
+            foot_load={s: float(v[1]) for s, v in sides.items()},
+            foot_cop={s: v[3:6].copy() for s, v in sides.items()},
+            foot_points={s: int(v[2]) for s, v in sides.items()},
+            sole_pos={s: v[6:9].copy() for s, v in sides.items()}, sole_R=sole_R,
+            bush={s: v[12:15].copy() for s, v in sides.items()}, chest_rpy=row[25:28].copy(),
+            other_contact=bool(row[59]), q=q, dq=dq, tau=tau)
 
-def measure(plant, zmp_height: float | None) -> GroundTruth:
-    """The truth of `plant` (a `plant.Plant`) now; `zmp_height` as in Plant.ground_truth."""
+
+def _truth_columns() -> tuple:
+    """The names of `GroundTruth.to_trace`, in its order."""
+    names = ["truth.t"]
+    for name in ("com", "com_vel", "body", "body_vel", "body_omega", "zmp", "force"):
+        names += [f"truth.{name}.{a}" for a in "xyz"]
+    names += [f"truth.body.{a}" for a in ("roll", "pitch", "yaw")]
+    names += [f"truth.chest.{a}" for a in ("roll", "pitch", "yaw")]
+    names.append("truth.pelvis_tilt")
+    for s in "RL":
+        names += [f"truth.contact.{s}", f"truth.load.{s}", f"truth.points.{s}"]
+        names += [f"truth.cop.{s}.{a}" for a in "xyz"]
+        names += [f"truth.sole.{s}.{a}" for a in "xyz"]
+        names += [f"truth.sole.{s}.{a}" for a in ("roll", "pitch", "yaw")]
+        names += [f"truth.bush.{s}.{a}" for a in ("z", "roll", "pitch")]
+    names.append("truth.other_contact")
+    return tuple(names)
+
+
+# The trace's truth columns (the keys of GroundTruth.to_trace, in order), and the layout of the
+# row: after truth.t, 3-vectors up to the pelvis tilt (28), then 15 values per sole from SIDE0.
+TRUTH_COLUMNS = _truth_columns()
+SIDE = 15
+SIDE0 = {"R": 29, "L": 29 + SIDE}
+
+
+def rpy_into(out: np.ndarray, i: int, R) -> None:
+    """`rpy_from_matrix(R)` written into out[i:i + 3]."""
+    r = R.ravel().tolist()
+    out[i] = math.atan2(r[7], r[8])
+    out[i + 1] = math.atan2(-r[6], math.hypot(r[7], r[8]))
+    out[i + 2] = math.atan2(r[3], r[0])
+
+
+def tilt_of(R) -> float:
+    """rad, the angle between the z axis of R and the world vertical."""
+    return float(math.acos(max(-1.0, min(1.0, R[2, 2]))))
+
+
+def measure_row(plant, zmp_height: float | None, out: np.ndarray) -> tuple:
+    """The trace row of `measure(plant, zmp_height).to_trace()` computed into `out`
+    (`TRUTH_COLUMNS` order); returns the frames the row holds as angles, (R of the BODY,
+    {side: R of the sole})."""
     cid, rob = plant.cid, plant.robot
     c, qc = p.getBasePositionAndOrientation(rob, physicsClientId=cid)
     vc, wc = p.getBaseVelocity(rob, physicsClientId=cid)
     lss = p.getLinkStates(rob, plant._links, computeLinkVelocity=1, computeForwardKinematics=1,
                           physicsClientId=cid)
-    coms = np.array([c] + [ls[0] for ls in lss])
-    vels = np.array([vc] + [ls[6] for ls in lss])
-    com = plant._mass @ coms / plant.mass
-    com_vel = plant._mass @ vels / plant.mass
+    n = len(lss) + 1
+    coms = np.fromiter(chain(c, *(ls[0] for ls in lss)), float, 3 * n).reshape(n, 3)
+    vels = np.fromiter(chain(vc, *(ls[6] for ls in lss)), float, 3 * n).reshape(n, 3)
+    out[0] = plant.time
+    out[1:4] = plant._mass @ coms / plant.mass
+    out[4:7] = plant._mass @ vels / plant.mass
     R_B = matrix_of_quaternion(qc) @ plant._base_Ri.T
     omega = np.array(wc)
     r = R_B @ plant._base_c
-    body_pos = np.array(c) - r
-    body_vel = np.array(vc) - cross(omega, r)
+    out[7:10] = np.array(c) - r
+    out[10:13] = np.array(vc) - cross(omega, r)
+    out[13:16] = omega
 
     ct = loaded_contacts(cid, rob, plant.terrain_ids)
-    F = ct["force"].sum(axis=0)
-    P, Fc = ct["point"], ct["force"]
+    P, Fc, fn, link = ct["point"], ct["force"], ct["normal"], ct["link"]
+    F = Fc.sum(axis=0)
     M = np.array([P[:, 1] @ Fc[:, 2] - P[:, 2] @ Fc[:, 1], P[:, 2] @ Fc[:, 0] - P[:, 0] @ Fc[:, 2],
                   P[:, 0] @ Fc[:, 1] - P[:, 1] @ Fc[:, 0]])  # sum of p x f
-    fn = ct["normal"]
     if len(fn) and F[2] > 0:
-        h = float(fn @ ct["point"][:, 2] / fn.sum()) if zmp_height is None else float(zmp_height)
-        zmp = np.array([(h * F[0] - M[1]) / F[2], (M[0] + h * F[1]) / F[2], h])
+        h = float(fn @ P[:, 2] / fn.sum()) if zmp_height is None else float(zmp_height)
+        out[16] = (h * F[0] - M[1]) / F[2]
+        out[17] = (M[0] + h * F[1]) / F[2]
+        out[18] = h
     else:
-        zmp = np.full(3, np.nan)
-    load, cop, points = {}, {}, {}
-    for side, l in plant._contact_idx.items():
-        mask = ct["link"] == l
-        load[side] = float(fn[mask].sum())
-        points[side] = int(mask.sum())
-        cop[side] = (fn[mask] @ ct["point"][mask] / load[side]) if load[side] > 0 \
-            else np.full(3, np.nan)
-    soles = set(plant._contact_idx.values())
-    other = bool(np.any([l not in soles for l in ct["link"]]))
-
-    sole_pos, sole_R = {}, {}
-    for s, l in plant._contact_idx.items():
-        ls = lss[l]  # plant._links == range(n): link l is at position l
-        sole_pos[s] = np.array(ls[4])
-        sole_R[s] = matrix_of_quaternion(ls[5])
+        out[16:19] = np.nan
+    out[19:22] = F
+    rpy_into(out, 22, R_B)
+    rpy_into(out, 25, matrix_of_quaternion(lss[plant._chest_idx][5]))
+    out[28] = tilt_of(R_B)
     bush = plant.bush_deflection()
-    states = p.getJointStates(rob, plant._joint_idx, physicsClientId=cid)
-    return GroundTruth(
-        t=plant.time, com=com, com_vel=com_vel, body_pos=body_pos, body_R=R_B,
-        body_rpy=rpy_from_matrix(R_B), body_vel=body_vel, body_omega=omega,
-        pelvis_tilt=float(math.acos(max(-1.0, min(1.0, R_B[2, 2])))), zmp=zmp,
-        contact_force=F, foot_contact={side: load[side] > 0 for side in "RL"}, foot_load=load,
-        foot_cop=cop, foot_points=points, sole_pos=sole_pos, sole_R=sole_R, bush=bush,
-        chest_rpy=rpy_from_matrix(matrix_of_quaternion(lss[plant._chest_idx][5])),
-        other_contact=other,
-        q=np.array([s[0] for s in states]), dq=np.array([s[1] for s in states]),
-        tau=np.array([s[3] for s in states]))
+    sole_R = {}
+    for side, l in plant._contact_idx.items():
+        i = SIDE0[side]
+        mask = link == l
+        load = float(fn[mask].sum())
+        out[i] = load > 0
+        out[i + 1] = load
+        out[i + 2] = int(mask.sum())
+        if load > 0:
+            out[i + 3:i + 6] = fn[mask] @ P[mask] / load
+        else:
+            out[i + 3:i + 6] = np.nan
+        ls = lss[l]  # plant._links == range(n): link l is at position l
+        out[i + 6:i + 9] = ls[4]
+        sole_R[side] = R = matrix_of_quaternion(ls[5])
+        rpy_into(out, i + 9, R)
+        out[i + 12:i + 15] = bush[side]
+    soles = set(plant._contact_idx.values())
+    out[59] = any(k not in soles for k in link.tolist())
+    return R_B, sole_R
+
+
+def measure(plant, zmp_height: float | None) -> GroundTruth:
+    """The truth of `plant` (a `plant.Plant`) now; `zmp_height` as in Plant.ground_truth."""
+    row = np.empty(len(TRUTH_COLUMNS))
+    R_B, sole_R = measure_row(plant, zmp_height, row)
+    states = p.getJointStates(plant.robot, plant._joint_idx, physicsClientId=plant.cid)
+    return GroundTruth.from_row(row, R_B, sole_R, q=np.array([s[0] for s in states]),
+                                dq=np.array([s[1] for s in states]),
+                                tau=np.array([s[3] for s in states]))
