@@ -177,7 +177,7 @@ demo: fmu
 	$(PY) -m pybullet_host demo --fmu $(FMU) --out $(BUILD)/demo
 
 test: tools $(FMU) $(FMU3) $(CONTROLLER_LIB)
-	$(PY) -m pytest -q --durations=20 tests
+	$(PY) -m pytest -q -n auto --dist loadfile --durations=20 tests
 
 # The FMU brings the venv and build/generated/ with it; the bench compiles its own C programs
 # (and the timed copy of the tick) into build/bench/ at run time, so nothing else is needed.

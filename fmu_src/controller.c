@@ -246,7 +246,7 @@ void controller_tick(ControllerState *s, RealVariables *r, IntegerVariables *iv,
                                 neutral[i]);
     if (b->enable_foot_damping) {
         const FootDampingGains fg = {r->foot_damping_D_roll, r->foot_damping_D_pitch,
-                                     r->foot_damping_D_touchdown,
+                                     r->foot_damping_D_touchdown, r->foot_damping_T_landing,
                                      r->foot_damping_T_support, r->foot_damping_T_swing,
                                      r->foot_damping_max_angle};
         foot_torque_damping_update(&s->foot, (const double (*)[2])dist.tau_sole, tau,

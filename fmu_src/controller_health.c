@@ -108,6 +108,9 @@ const char *controller_state_problem(const ControllerState *s, double *value)
     CHECK_INT(gains.valid, 0, 1);
     /* 2.8-2.10 posture/force layer */
     CHECK_DOUBLES(foot.delta);
+    CHECK_DOUBLES(foot.since_touch);
+    CHECK_INT(foot.was_contact[0], 0, 1);
+    CHECK_INT(foot.was_contact[1], 0, 1);
     CHECK_DOUBLES(force_diff.z_ctrl);
     CHECK_DOUBLES(chest.dphi);
     CHECK_DOUBLES(chest.dtheta);

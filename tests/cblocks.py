@@ -61,12 +61,12 @@ class ZmpDistribution(C.Structure):            # zmp_distributor.h
 
 
 class FootTorqueDamping(C.Structure):          # foot_torque_damping.h
-    _fields_ = [("delta", D2x2)]
+    _fields_ = [("delta", D2x2), ("since_touch", D2), ("was_contact", I2)]
 
 
 class FootDampingGains(C.Structure):           # foot_torque_damping.h
-    _fields_ = [("D_roll", D), ("D_pitch", D), ("D_touchdown", D), ("T_support", D),
-                ("T_swing", D), ("limit", D)]
+    _fields_ = [("D_roll", D), ("D_pitch", D), ("D_touchdown", D), ("T_landing", D),
+                ("T_support", D), ("T_swing", D), ("limit", D)]
 
 
 class LandingHeight(C.Structure):              # landing_height.h
@@ -455,17 +455,19 @@ class CBlocks:
 
     def foot_torque_damping_update(self, s, tau_ref, tau, pattern_contact, contact, neutral,
                                    gains, dt):
-        """gains: (D_roll, D_pitch, D_touchdown, T_support, T_swing, limit) or an object with
-        those attributes; neutral: [side][roll, pitch] or None (zeros)."""
+        """gains: (D_roll, D_pitch, D_touchdown, T_support, T_swing, limit[, T_landing]) or an
+        object with those attributes; neutral: [side][roll, pitch] or None (zeros)."""
         tr, tm, nt = D2x2(), D2x2(), D2x2()
         neutral = np.zeros((2, 2)) if neutral is None else neutral
         for i in range(2):
             tr[i] = D2(*np.asarray(tau_ref[i], dtype=float))
             tm[i] = D2(*np.asarray(tau[i], dtype=float))
             nt[i] = D2(*np.asarray(neutral[i], dtype=float))
-        names = ("D_roll", "D_pitch", "D_touchdown", "T_support", "T_swing", "limit")
-        vals = [getattr(gains, n) for n in names] if hasattr(gains, "D_roll") else list(gains)
-        g = FootDampingGains(*vals)
+        names = ("D_roll", "D_pitch", "D_touchdown", "T_support", "T_swing", "limit",
+                 "T_landing")
+        vals = ([getattr(gains, n) for n in names] if hasattr(gains, "D_roll")
+                else list(gains) + [0.0] * (len(names) - len(gains)))
+        g = FootDampingGains(**dict(zip(names, vals)))
         self.raw.foot_torque_damping_update(C.byref(s), tr, tm,
                                             I2(*[int(c) for c in pattern_contact]),
                                             I2(*[int(c) for c in contact]), nt, C.byref(g), dt)

@@ -10,7 +10,7 @@ Per sample, given both sole poses (flat, yaw psi_R, psi_L) and the planned horiz
   from) with rel_p = R_B^T (p_sole - p_B), rel_R = R_B^T R_sole;
 - every other joint at a fixed relaxed pose (``RELAXED_POSE``: arms slightly away from the body,
   elbows a little bent);
-- pelvis horizontal position such that the whole-body CoM of ``robot_model.kinematics.fk``
+- pelvis horizontal position such that the whole-body CoM of ``robot_model.kinematics``
   equals the planned CoM: the root of r(p_B) = c_plan - c(p_B) (x, y) by the chord method
   p_B <- p_B + J^-1 r, J = dc/dp_B estimated once by central differences at the standing pose
   (in the pelvis-yaw frame, turned with the pelvis yaw). The CoM moves with the pelvis by the

@@ -317,7 +317,8 @@ class ReferenceController:
         if P["enable.foot_damping"]:
             gains = FootDampingGains(P["foot_damping.D_roll"], P["foot_damping.D_pitch"],
                                      P["foot_damping.D_touchdown"], P["foot_damping.T_support"],
-                                     P["foot_damping.T_swing"], P["foot_damping.max_angle"])
+                                     P["foot_damping.T_swing"], P["foot_damping.max_angle"],
+                                     P["foot_damping.T_landing"])
             self.foot.update(dist.tau_sole, tau, pattern_contact, contact, neutral, gains, dt)
         else:
             self.foot.reset()

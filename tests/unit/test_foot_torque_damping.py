@@ -1,6 +1,7 @@
 """foot_torque_damping.c vs the reference (paper III-D, eq. 14-17; docs/controller.md §2.8):
-the torque term on every foot at every tick, D_touchdown for a foot the pattern has in the air,
-T_support / T_swing by the measured contact, the swing foot's neutral."""
+the torque term on every foot at every tick, D_touchdown for a foot the pattern has in the air
+and in the landing window after a measured touchdown, T_support / T_swing by the measured
+contact, the swing foot's neutral."""
 import numpy as np
 import pytest
 
@@ -19,7 +20,7 @@ def lib(controller_lib_path):
 def random_gains(rng):
     D_roll, D_pitch, D_td = 10 ** rng.uniform(0.5, 3, 3)
     return FootDampingGains(D_roll, D_pitch, D_td, rng.uniform(0.1, 2), rng.uniform(0.02, 0.5),
-                            rng.uniform(0.02, 0.15))
+                            rng.uniform(0.02, 0.15), rng.uniform(0.0, 0.05))
 
 
 @pytest.mark.parametrize("seed", [70, 71, 72])
@@ -71,6 +72,27 @@ def test_one_step_by_hand(lib):
         r.update(tau_ref, tau, pc, c, neutral, g, dt)
         assert_close(np.ctypeslib.as_array(s.delta), want, f"C {pc} {c}", BLOCK)
         assert_close(r.delta, want, f"reference {pc} {c}")
+
+
+def test_landing_window(lib):
+    """A foot the pattern has down that touches down (measured) gets D_touchdown for T_landing,
+    then D_roll / D_pitch again; the feet start as standing (no window at the first tick); a
+    bounce (contact lost and regained) opens the window again."""
+    g = FootDampingGains(100.0, 100.0, 10.0, 1e9, 1e9, 1.0, T_landing=0.02)
+    dt, tau_ref, tau = 0.005, [[1.0, 1.0], [0.0, 0.0]], [[0.0, 0.0], [0.0, 0.0]]
+    s, r = lib.foot_torque_damping(), FootTorqueDamping()
+
+    def step(contact_R):
+        before = np.ctypeslib.as_array(s.delta)[0, 0].copy()
+        lib.foot_torque_damping_update(s, tau_ref, tau, (1, 1), (contact_R, 1), None, g, dt)
+        r.update(tau_ref, tau, (1, 1), (contact_R, 1), None, g, dt)
+        assert_close(np.ctypeslib.as_array(s.delta), r.delta, "landing window", BLOCK)
+        return (np.ctypeslib.as_array(s.delta)[0, 0] - before) / dt   # = 1 / D (T huge)
+
+    rates = [step(1), step(0)] + [step(1) for _ in range(6)] + [step(0), step(1)]
+    D = 1.0 / np.array(rates)
+    # standing; unloaded; landed: 0, 5, 10, 15 ms in the window (< 20 ms), then out; bounce
+    np.testing.assert_allclose(D, [100, 100, 10, 10, 10, 10, 100, 100, 100, 10], rtol=1e-6)
 
 
 def test_unloaded_foot_settles_at_its_neutral(lib):
