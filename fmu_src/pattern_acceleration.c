@@ -2,9 +2,9 @@
  * The accelerometer's tilt is the Kalman filter's measurement (2.1); while walking it also reads
  * the pelvis's sideways and forward acceleration, about 0.5 m/s^2, i.e. 50 mrad of false tilt,
  * and the filter follows that by its gain: measured on the compliant plant, 8 mrad RMS of roll
- * and 7 of pitch error on the paper's walk, 6 mm of CoM estimate. The pattern plans that
- * acceleration, so the filter is given the specific force less the planned part. Not in the
- * paper. */
+ * and 7 of pitch error on the paper's walk, 6 mm RMS of sagittal CoM estimate. The pattern
+ * plans that acceleration, so the filter is given the specific force less the planned part.
+ * Not in the paper. */
 #include "pattern_acceleration.h"
 #include "rotation.h"
 

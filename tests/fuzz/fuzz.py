@@ -63,11 +63,15 @@ def _objects(cc: str, flags: list, out: Path) -> list:
     objdir = out / ("obj_" + Path(cc).name + ("_fuzzer" if "-fsanitize=fuzzer" in flags else ""))
     objdir.mkdir(parents=True, exist_ok=True)
     compile_flags = [f.replace("-fsanitize=fuzzer", "-fsanitize=fuzzer-no-link") for f in flags]
+    # An object is stale when its source or any header is newer (the generated headers carry
+    # the variable table and the instantiation token: an object older than them is of
+    # another build).
+    headers = max(h.stat().st_mtime for d in (ROOT / "fmu_src", GENERATED) for h in d.glob("*.h"))
     jobs, objects = [], []
     for src in SOURCES:
         obj = objdir / (src.stem + ".o")
         objects.append(obj)
-        if obj.exists() and obj.stat().st_mtime >= src.stat().st_mtime:
+        if obj.exists() and obj.stat().st_mtime >= max(src.stat().st_mtime, headers):
             continue
         jobs.append([cc, "-std=c99", *SANITIZERS, *compile_flags, *DEFINES,
                      f"-I{fmi_headers()}", f"-I{ROOT / 'fmu_src'}", f"-I{GENERATED}", "-c",
