@@ -239,6 +239,9 @@ def _run_arguments(p: argparse.ArgumentParser):
                    help="scale the plant's link masses (the FMU keeps the nominal mass)")
     g.add_argument("--solver-iterations", type=int,
                    help="PyBullet solver iterations per 1 ms step (default 15)")
+    g.add_argument("--physics-dt", type=float, default=1e-3, metavar="S",
+                   help="physics step (s, default 0.001; it must divide the 5 ms control "
+                        "period): a stiffer foot bush (--bush-scale) needs a shorter one")
     g = p.add_argument_group("output")
     g.add_argument("--out", type=Path, default=Path("build/runs"), help="output folder")
     g.add_argument("--name", default="trace", help="trace file name (default trace)")
@@ -274,7 +277,8 @@ def settings_from(args) -> RunSettings:
                        fmu_parameters=dict(args.param), terrain=args.terrain,
                        pushes=list(args.push), sensor_model=sensor_model,
                        mass_scale=args.mass_scale, solver_iterations=args.solver_iterations,
-                       gui=args.gui, progress=False if args.no_progress else None,
+                       physics_dt=args.physics_dt, gui=args.gui,
+                       progress=False if args.no_progress else None,
                        snapshot_times=tuple(args.snapshot))
 
 

@@ -12,13 +12,38 @@ from __future__ import annotations
 import numpy as np
 import pybullet as p
 
-from .plant_description import Bush
+from .plant_description import Bush, PlantDescription
+from .plant_model import HINGE_LINK_MASS
+
+
+def moved_mass(bush: Bush) -> float:
+    """kg below the bush's vertical joint: the sole plate and the two hinge links."""
+    return bush.plate_mass + 2 * HINGE_LINK_MASS
+
+
+def stable_physics_dt(description: PlantDescription, dt: float = 1e-3) -> float:
+    """The physics step for this plant: dt, or dt / n where its bush's explicit vertical spring
+    needs a shorter one (Bush.stable_dt; FootBush refuses a longer one)."""
+    bush = description.bush
+    return dt if bush is None else bush.stable_dt(moved_mass(bush), dt)
 
 
 class FootBush:
     """The bushes of both feet. `joints`: PyBullet joint indices, per side (z, roll, pitch)."""
 
-    def __init__(self, cid: int, robot: int, joints: dict, bush: Bush):
+    def __init__(self, cid: int, robot: int, joints: dict, bush: Bush, dt: float):
+        # The explicit vertical spring on the plate (moved_mass kg below the bush's vertical
+        # joint) diverges past a stability bound (Bush.explicit_decay): a foot in the air then
+        # flies apart within a few steps. Refuse such a plant rather than simulate it.
+        m = moved_mass(bush)
+        safe = bush.stable_dt(m, dt)
+        if safe < dt:
+            raise ValueError(
+                f"the foot bush's vertical spring ({bush.vertical_stiffness:g} N/m, "
+                f"{bush.vertical_damping:g} N.s/m on the {m:g} kg below it) does not "
+                f"integrate stably at a physics step of {dt:g} s (a disturbance of the plate "
+                f"grows or decays by x {bush.explicit_decay(dt, m):.2f} a step): use a "
+                f"physics step of at most {safe:g} s (physics_dt, --physics-dt)")
         self.cid, self.robot = cid, robot
         self.sides = tuple(joints)
         self.index = [j for side in self.sides for j in joints[side]]

@@ -238,7 +238,7 @@ class Plant(PlantInterface):
         if self.description.bush is not None:
             joints = {s: [by_name[n][0] for n in names]
                       for s, names in pm.bush_joints.items()}
-            self.bush = FootBush(cid, rob, joints, self.description.bush)
+            self.bush = FootBush(cid, rob, joints, self.description.bush, self.physics_dt)
 
     @property
     def contact_stiffness(self) -> float:

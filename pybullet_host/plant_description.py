@@ -20,6 +20,8 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 
+import numpy as np
+
 
 @dataclass(frozen=True)
 class Bush:
@@ -68,6 +70,30 @@ class Bush:
         costs the ankle 0.5 N.m of its 300."""
         return (max(self.roll_stiffness * dt * dt, self.roll_damping * dt),
                 max(self.pitch_stiffness * dt * dt, self.pitch_damping * dt))
+
+    def explicit_decay(self, dt: float, moved_mass: float) -> float:
+        """Spectral radius of one explicit step of the vertical spring-damper on the
+        `moved_mass` kg below it (the plate and the hinge links): PyBullet's update is
+        semi-implicit Euler on m x'' = -K x - C x', with a = K dt^2 / m, b = C dt / m the state
+        (x, v dt) maps by [[1 - a, 1 - b], [-a, 1 - b]]; below 1 a disturbance decays, above it
+        grows every step (for a + 2 b > 4). Roll and pitch need no such figure: their armature
+        keeps a and b at most 1. An unloaded plate (a foot in the air) is where it matters: in
+        contact the ground holds the plate and the robot's mass is above the spring."""
+        a = self.vertical_stiffness * dt * dt / moved_mass
+        b = self.vertical_damping * dt / moved_mass
+        return float(max(abs(np.linalg.eigvals(np.array([[1 - a, 1 - b], [-a, 1 - b]])))))
+
+    def stable_dt(self, moved_mass: float, dt: float, decay: float = 0.9) -> float:
+        """The largest dt / n (n = 1, 2, ...) at which explicit_decay is at most `decay`: the
+        physics step at which this bush integrates stably (dt / n divides any control period
+        dt divides). 0.9: a disturbance of the plate loses at least 10 % a step, where a
+        radius near 1 would ring for hundreds of steps."""
+        for n in range(1, 65):
+            if self.explicit_decay(dt / n, moved_mass) <= decay:
+                return dt / n
+        raise ValueError(f"the bush's vertical spring ({self.vertical_stiffness:g} N/m, "
+                         f"{self.vertical_damping:g} N.s/m on {moved_mass:g} kg) needs a "
+                         f"physics step below {dt / 64:g} s")
 
     def static_sink(self, load: float) -> float:
         """m, vertical deflection under `load` N."""

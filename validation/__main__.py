@@ -23,8 +23,8 @@ from .campaign_cli import (add_campaign_arguments, campaign_text, check_campaign
 from .report import Context, write_report
 
 # Sections in the order of the report; each module has run(ctx) -> Section.
-SECTIONS = ("step_response", "walk", "turn", "outdoor", "plant_sensitivity", "ablation",
-            "push_recovery", "robustness", "faults", "cross_check")
+SECTIONS = ("step_response", "walk", "gaits", "turn", "outdoor", "plant_sensitivity",
+            "ablation", "push_recovery", "robustness", "faults", "engines", "cross_check")
 COMMANDS = {"montecarlo": "validation.montecarlo"}
 
 
@@ -42,13 +42,15 @@ def main(argv=None) -> int:
     check_campaign_arguments(parser, args)
     args.out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    sections = []
+    sections, ran = [], []
     with open_campaign(args, args.out / "runs") as campaign:
         for name in args.only or SECTIONS:
             module = importlib.import_module(f"validation.{name}")
-            ctx = Context(args.fmu, args.out, campaign, quick=args.quick)
+            ctx = Context(args.fmu, args.out, campaign, quick=args.quick,
+                          earlier=dict(zip(ran, sections)))
             t1 = time.perf_counter()
             section = module.run(ctx)
+            ran.append(name)
             print(f"[{time.perf_counter() - t0:6.0f} s] {section.title}: done in "
                   f"{time.perf_counter() - t1:.0f} s", flush=True)
             sections.append(section)

@@ -17,6 +17,7 @@ Experiments (the sections of `make validate`, the Monte Carlo campaign) say what
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
@@ -132,6 +133,8 @@ def command_line(s: RunSettings, name: str = "trace", out: str = "build/runs") -
         args += ["--mass-scale", f"{s.mass_scale:g}"]
     if s.solver_iterations is not None:
         args += ["--solver-iterations", str(s.solver_iterations)]
+    if s.physics_dt != 1e-3:
+        args += ["--physics-dt", f"{s.physics_dt:g}"]
     args += ["--out", out, "--name", name]
     return shlex.join(args)
 
@@ -244,6 +247,22 @@ class Campaign:
         if self.scheduler:
             return f"the Dask cluster at {self.scheduler}{on}"
         return f"a Dask LocalCluster of {self.workers} worker process(es){on}"
+
+    @contextlib.contextmanager
+    def on_engine(self, engine: str):
+        """Inside the block every run is on `engine`, as if the campaign had been opened with
+        it, and the traces go to out_dir/<engine>/, so one job name run on two engines keeps
+        both traces. The memo and the cache tell the engines apart by the runs' settings."""
+        from pybullet_host.plant_interface import ENGINES
+        if engine not in ENGINES:
+            raise ValueError(f"unknown engine {engine!r}; one of {', '.join(ENGINES)}")
+        saved = self.engine, self.out_dir
+        self.engine, self.out_dir = engine, saved[1] / engine
+        self.out_dir.mkdir(parents=True, exist_ok=True)
+        try:
+            yield self
+        finally:
+            self.engine, self.out_dir = saved
 
     def _on_engine(self, value):
         """Run settings moved to the campaign's engine (other values unchanged)."""

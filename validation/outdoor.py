@@ -121,8 +121,6 @@ def terrain_classes(start: float = SLOPE_START) -> list[TerrainClass]:
 
 # --- results ----------------------------------------------------------------------------------
 
-LAST_RESULTS: dict = {}      # (quick, name) -> result, for the sections that reuse one
-
 
 def walked_all(summary: dict) -> bool:
     return (not summary["fell"]) and summary["steps_completed"] == summary["steps_planned"]

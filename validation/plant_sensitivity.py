@@ -9,6 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from pybullet_host.foot_compliance import stable_physics_dt
+from pybullet_host.plant_description import plant_description
+
 from . import outdoor as od
 from .campaign import Job
 from .report import Context, Section, md_table
@@ -35,25 +38,28 @@ def run(ctx: Context) -> Section:
     plants = [p for p in PLANTS if not quick or p[0] in QUICK_PLANTS]
     classes = [c for c in od.terrain_classes(start)
                if c.name in (QUICK_CLASSES if quick else CLASSES)]
-    jobs, index = [], {}
+    jobs, index, dts = [], {}, {}
     for key, _, profile, scale in plants:
+        dts[key] = dt = stable_physics_dt(plant_description(profile, scale))
         flat = Job(f"sensitivity_{key}_flat",
-                   od.walk_settings(True, None, steps, plant=profile, bush_scale=scale))
+                   od.walk_settings(True, None, steps, plant=profile, bush_scale=scale,
+                                    physics_dt=dt))
         jobs.append(flat)
         index[(key, "flat", 0)] = flat.name
         for c in classes:
             for k in range(offsets):
                 name = f"sensitivity_{key}_{c.name}_{k}"
                 jobs.append(Job(name, od.walk_settings(True, c.terrain(k), steps, plant=profile,
-                                                       bush_scale=scale)))
+                                                       bush_scale=scale, physics_dt=dt)))
                 index[(key, c.name, k)] = name
     outs = ctx.campaign.run(jobs, "plant sensitivity")
 
     rows, metrics, main = [], {}, []
     for key, label, profile, scale in plants:
-        m = {"profile": profile, "bush_scale": scale}
+        m = {"profile": profile, "bush_scale": scale, "physics_dt_s": dts[key]}
         flat = outs[index[(key, "flat", 0)]].summary
-        cells = [label, "yes" if od.walked_all(flat) else f"no ({flat['steps_completed']})",
+        cells = [label, f"{1000 * dts[key]:g}",
+                 "yes" if od.walked_all(flat) else f"no ({flat['steps_completed']})",
                  f"{od.rms(flat, 'rms_zmp_error_mm'):.0f} / "
                  f"{od.rms(flat, 'rms_zmp_error_mm', 'y'):.0f}" if od.walked_all(flat) else "-"]
         m["flat"] = {"walked": od.walked_all(flat), "steps": flat["steps_completed"],
@@ -77,9 +83,13 @@ The stabilizer (defaults) on the outdoor pattern ({steps} steps of 0.2 m / 1.2 s
 plant's foot bush stiffness (`--bush-scale`: roll, pitch and vertical stiffness together)
 scaled, and on the rigid profile (`--plant rigid`). Terrain classes of the outdoor section,
 each over its {offsets} start positions (success k/n with the 95 % Wilson interval); flat ground
-once (ZMP RMS x / y, mm, ground truth against the pattern).
+once (ZMP RMS x / y, mm, ground truth against the pattern). The physics step is 1 ms, or the
+shorter step a stiffer bush needs: PyBullet integrates the bush's vertical spring explicitly on
+the 0.42 kg below it, which diverges at 1 ms beyond about 2.2 times the default stiffness
+(`Bush.explicit_decay`: the plant refuses such a step rather than simulate a foot that flies
+apart when it lifts).
 
-{md_table(["plant", "flat walked", "flat ZMP RMS x / y [mm]"]
+{md_table(["plant", "physics step [ms]", "flat walked", "flat ZMP RMS x / y [mm]"]
           + [f"{c.name}: {c.label}" for c in classes], rows)}
 
 Walked per plant (same order as the table): """ + "; ".join(

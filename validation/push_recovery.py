@@ -29,7 +29,10 @@ GRAVITY = 9.81
 DURATION = 0.1            # s, every push
 STAND_PUSH_T = 1.0        # s after the start of the stand scenario (it stands 5 s)
 WALK_STEPS = 3            # outdoor pattern; the push in the middle of the 2nd single support
-DIRECTIONS = {"forward": 0.0, "backward": 180.0, "sideways (left)": 90.0}
+# Standing pushes: key -> (label, azimuth deg). All four: the stance is symmetric but the
+# robot's mass distribution and the terrain's contact need not be.
+DIRECTIONS = {"forward": ("forward", 0.0), "backward": ("backward", 180.0),
+              "left": ("sideways (left)", 90.0), "right": ("sideways (right)", -90.0)}
 # Ranges as multiples of the bound: [0, HI_FACTOR * bound] in 2**LEVELS intervals.
 HI_FACTOR = 1.35
 LEVELS = 3
@@ -103,10 +106,10 @@ def run(ctx: Context) -> Section:
     poly_walk = sole_corners(walk_p.footsteps[fs_idx], sole)
 
     cases = []   # (key, label, az, d, make(on, J))
-    for label, az in DIRECTIONS.items():
+    for key, (label, az) in DIRECTIONS.items():
         u = np.array([math.cos(math.radians(az)), math.sin(math.radians(az))])
         d = edge_distance(poly_stand, c_stand, u)
-        cases.append((f"stand_{label.split()[0]}", f"standing, {label}", az, d,
+        cases.append((f"stand_{key}", f"standing, {label}", az, d,
                       lambda on, J, az=az: stand_settings(on, J, az)))
     u = np.array([0.0, -1.0 if side == "R" else 1.0])
     d_walk = edge_distance(poly_walk, c_walk, u)
@@ -128,7 +131,8 @@ def run(ctx: Context) -> Section:
                                       lambda J, make=make, on=on: Job("", make(on, J)),
                                       0.0, float(hi), res, survives=survives))
     ctx.campaign.bisect(searches, "push bisections")
-    found = {b.name: od.bisection_outcome(b, b.commands) for b in searches}
+    found = {b.name: dict(od.bisection_outcome(b, b.commands), resolution=b.resolution)
+             for b in searches}
     res_of = {b.name: b.resolution for b in searches}
 
     rows, metrics, main, cmd_lines = [], {"bisections": found, "bound": {}}, [], []
@@ -142,7 +146,8 @@ def run(ctx: Context) -> Section:
                      f"{r:.2f}",
                      od.trials_text(on, 1.0, ".3g"), od.trials_text(off, 1.0, ".3g")])
         metrics["bound"][key] = {"d_m": d, "bound_Ns": bound, "azimuth_deg": az}
-        main.append((f"largest push impulse, {label.split(' (')[0]} (on / off)",
+        short = label if key.startswith("stand") else "walking, sideways in single support"
+        main.append((f"largest push impulse, {short} (on / off)",
                      f"{od.fmt_result(on, 'N s')} / {od.fmt_result(off, 'N s')}",
                      f"bound m omega d = {bound:.1f} N s"))
         for tag, o in (("on", on), ("off", off)):

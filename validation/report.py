@@ -16,11 +16,14 @@ from .campaign import Campaign
 @dataclass
 class Context:
     """What a section gets: the FMU under test, its own output folder, the shared campaign
-    (two runs at a time), and `quick` for the short subset that `make test` runs."""
+    (two runs at a time), `quick` for the short subset that `make test` runs, and the sections
+    this invocation has already run on the campaign's engine, by module name (a section that
+    compares them reuses them instead of running them again)."""
     fmu_path: Path
     out_dir: Path
     campaign: Campaign
     quick: bool = False
+    earlier: dict = field(default_factory=dict)
 
     def subdir(self, name: str) -> Path:
         d = self.out_dir / name

@@ -494,8 +494,10 @@ def run(ctx):
            for a in axes):
         findings.append(
             "- The FMU's `lipm.T_p` default (50 ms, the paper's value, with which the gains of "
-            "eq. 26 are designed) is **not** changed here: that is the team lead's decision. "
-            "The walking sections below use the default.")
+            "eq. 26 are designed) is kept: gains placed on a delay this short destabilize the "
+            "walk (docs/controller.md 2.6: the paper's 20-step walk falls after 5 steps at "
+            "`lipm.T_p` = 5 ms and tracks worse at 25 ms). The walking sections below use the "
+            "default.")
     if any(fell.values()):
         findings.append(f"- A run fell: {fell}.")
     findings.append(

@@ -28,6 +28,16 @@ def test_step_response_run_reads_back():
     assert settings_key(back) == settings_key(s)
 
 
+def test_a_stiff_plant_run_reads_back_with_its_physics_step():
+    """The plant-sensitivity runs of a stiff bush run at a shorter physics step: the printed
+    command carries it (and the default 1 ms is left out)."""
+    s = RunSettings(scenario="outdoor", steps=10, bush_scale=5.0, physics_dt=5e-4)
+    text = command_line(s, "x")
+    assert "--bush-scale 5 --physics-dt 0.0005" in text
+    assert settings_key(parse(text)) == settings_key(s)
+    assert "--physics-dt" not in command_line(RunSettings(), "x")
+
+
 @pytest.mark.parametrize("text", ["lipm.p_aux.x=0.02", "x:lipm.p_aux.x=0.02", "2:lipm.p_aux.x"])
 def test_param_at_needs_a_time_and_an_assignment(text):
     with pytest.raises(argparse.ArgumentTypeError, match="--param"):

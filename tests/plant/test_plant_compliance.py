@@ -107,6 +107,47 @@ def test_bush_scale_scales_the_deflection():
         _check_vertical_bush(plant)
 
 
+def _explicit_plate(bush, m, dt, steps):
+    """|x| after `steps` semi-implicit Euler steps (v += dt (-K x - C v) / m; x += dt v) of the
+    plate on the vertical spring, from x = 1 um at rest: the update of the explicit bush."""
+    K, C = bush.vertical_stiffness, bush.vertical_damping
+    x, v = 1e-6, 0.0
+    for _ in range(steps):
+        v += dt * (-K * x - C * v) / m
+        x += dt * v
+    return abs(x)
+
+
+@pytest.mark.parametrize("scale", [1.0, 2.0, 3.0, 5.0])
+def test_explicit_decay_is_the_growth_rate_of_the_plate(scale):
+    """Bush.explicit_decay is the factor by which the explicit update shrinks (below 1) or
+    grows (above 1) the unloaded plate's motion per step: over 200 steps the iterated update
+    changes |x| by decay^200 up to the eigenvectors' mixing (a factor of order 1, so the
+    per-step rate agrees to 2 % after the 200th root). Stiffer than about 2.2x the default, a
+    1 ms step diverges; stable_dt halves it there."""
+    bush = plant_description("compliant", bush_scale=scale).bush
+    m, dt, n = 0.42, 1e-3, 200
+    rate = (_explicit_plate(bush, m, dt, n) / 1e-6) ** (1 / n)
+    decay = bush.explicit_decay(dt, m)
+    assert rate == pytest.approx(decay, rel=0.02)
+    assert (decay < 1) == (scale <= 2.0)
+    safe = bush.stable_dt(m, dt)
+    assert safe == (dt if scale <= 2.0 else dt / 2)
+    assert bush.explicit_decay(safe, m) <= 0.9
+
+
+def test_a_bush_too_stiff_for_the_physics_step_is_refused_and_a_shorter_step_holds_it():
+    """Five times the default stiffness: at 1 ms the plant refuses (the foot flew apart when it
+    lifted: the first step of the sensitivity table's x5 runs), naming the step that works; at
+    that 0.5 ms step the robot stands on the stiffer bush, which compresses a fifth as far."""
+    d = plant_description("compliant", bush_scale=5.0)
+    with pytest.raises(ValueError, match=r"physics step of at most 0.0005 s"):
+        Plant(description=d)
+    with Plant(description=d, physics_dt=5e-4) as plant:
+        plant.stand(settle=1.0)
+        _check_vertical_bush(plant)
+
+
 def test_each_sole_touches_at_the_grid_of_spheres(standing):
     """On flat ground each sole plate touches at every sphere of its grid (at least 4
     points), spanning the sole polygon: corners included."""

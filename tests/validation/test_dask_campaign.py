@@ -257,3 +257,27 @@ def test_a_campaign_on_another_engine_runs_every_job_there(fmu_path, tmp_path, c
     assert results(o.summary) != results(serial[job.name][0])
     with pytest.raises(ValueError, match="unknown engine"):
         Campaign(fmu_path, tmp_path, engine="ode")
+
+
+def test_one_job_on_both_engines_keeps_both_runs(fmu_path, tmp_path, cluster, serial):
+    """`on_engine`: inside the block the same job (same name, same settings) runs on MuJoCo,
+    with its trace in out_dir/mujoco/, while the PyBullet run of the same name keeps its own
+    trace and result; after the block the campaign is on its own engine again (the memo
+    answers the PyBullet job without a new run)."""
+    job = JOBS[0]
+    with campaign(fmu_path, tmp_path / "c", cluster) as c:
+        ref = c.run([job])[job.name]
+        with c.on_engine("mujoco"):
+            other = c.run([job])[job.name]
+            assert "with the mujoco plant" in c.where()
+        again = c.run([job])[job.name]
+        assert c.runs == 2
+        with pytest.raises(ValueError, match="unknown engine"):
+            with c.on_engine("ode"):
+                pass
+    assert ref.trace_path == tmp_path / "c" / f"{job.name}.csv"
+    assert other.trace_path == tmp_path / "c" / "mujoco" / f"{job.name}.csv"
+    assert ref.trace_path.read_bytes() == serial[job.name][1]
+    assert other.trace_path.read_bytes() != serial[job.name][1]
+    assert results(ref.summary) == results(serial[job.name][0]) == results(again.summary)
+    assert "--engine mujoco" in other.command and "--engine" not in ref.command

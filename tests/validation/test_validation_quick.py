@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from validation import step_response, walk
+from validation import engines, step_response, walk
 from validation.campaign import Campaign
 from validation.report import Context, Section, write_report
 
@@ -22,8 +22,11 @@ def sections(fmu_path, tmp_path_factory):
         for name, module in (("step_response", step_response), ("walk", walk)):
             result[name] = module.run(Context(fmu_path, out, campaign, quick=True))
         runs = campaign.runs
+        result["engines"] = engines.run(Context(fmu_path, out, campaign, quick=True,
+                                                earlier=dict(result)))
+        engine_runs = campaign.runs - runs
     report = write_report(out, list(result.values()), "# quick validation")
-    return result, runs, report
+    return result, (runs, engine_runs), report
 
 
 def _check_section(section):
@@ -35,7 +38,7 @@ def _check_section(section):
 
 
 def test_sections_and_report(sections):
-    result, runs, report = sections
+    result, (runs, _), report = sections
     for s in result.values():
         _check_section(s)
     # quick step response: baseline + sagittal step; walk: stabilizer on + off
@@ -107,3 +110,24 @@ def test_the_stabilizer_improves_tracking(sections):
         e_on = np.hypot(on[key]["x"], on[key]["y"])
         e_off = np.hypot(off[key]["x"], off[key]["y"])
         assert e_on < e_off, (key, e_on, e_off)
+
+
+def test_engines_side_by_side(sections):
+    """The quick walk on both engines in one table: PyBullet's figures are the walk section's
+    own (reused, not run again: the engines section adds MuJoCo's two walks and one standing
+    probe per engine), both plants walk the 4 steps with the stabilizer on, and the standing
+    probe finds each plant carried by the ground (load / weight within 1 %: 1 s after being
+    set down the residual sway m a is a few N of 420 N) on all six contact points of each sole
+    on flat ground."""
+    result, (_, engine_runs), _ = sections
+    section = result["engines"]
+    assert engine_runs == 2 + 2
+    rows = {r["quantity"]: r for r in section.metrics["rows"]}
+    walked = rows[f"paper walk, stabilizer on: steps walked of {walk.STEPS_QUICK}"]
+    assert walked["pybullet"] == walked["mujoco"] == str(walk.STEPS_QUICK)
+    on = result["walk"].metrics["ground_frame_on"]["rms_zmp_error_mm"]["x"]
+    assert rows["paper walk, ZMP RMS ground frame, x (mm)"]["pybullet"] == f"{on:.3g}"
+    for engine, probe in section.metrics["standing_probe"].items():
+        assert abs(probe["load_over_weight"] - 1.0) < 0.01, (engine, probe)
+        assert probe["points"] == [6, 6], (engine, probe)
+    assert section.metrics["disagreements"] == sum(r["disagrees"] for r in rows.values())
