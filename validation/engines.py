@@ -78,7 +78,7 @@ def figures_of(name: str, metrics: dict) -> list[Figure]:
             m = metrics.get(axis)
             if not m:
                 continue
-            out.append(Figure(name, f"step response {axis}: identified T_p (s)", "delay",
+            out.append(Figure(name, f"step response {axis}: identified T_p", "delay",
                               float(m["T_p_s"]), CONTROL_PERIOD))
             out.append(Figure(name, f"step response {axis}: fit residual / response RMS, CoM "
                                     f"(%)", "rms",

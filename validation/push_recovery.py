@@ -223,7 +223,7 @@ Walking: the outdoor pattern with {WALK_STEPS} steps on flat ground, the push in
 the second single support (t = {t_push:.2f} s, the {side} foot supporting), outward; survives =
 no fall and all steps completed. Bisection over [0, {HI_FACTOR:g} x bound] in {2 ** levels}
 intervals; trials listed as impulse + survived / x failed, with the steps walked and the fall
-time (the zero-impulse standing run is shared by the three directions).
+time (the zero-impulse standing run is shared by the standing directions).
 
 The bound m omega d: m = {m:.2f} kg (`load_model().mass`), omega = sqrt(g / z_c) =
 {omega:.3f} 1/s with z_c = {stand_p.z_c:g} m (the pattern's CoM height, `lipm.z_c`), d = the

@@ -48,7 +48,7 @@ def test_outdoor_and_push_figures():
 def test_step_response_figures():
     m = {"x": {"T_p_s": 0.004, "rms_com_mm": 0.5, "response_rms_com_mm": 5.0}}
     figs = {f.quantity: f for f in figures_of("step_response", m)}
-    assert figs["step response x: identified T_p (s)"].resolution == engines.CONTROL_PERIOD
+    assert figs["step response x: identified T_p"].resolution == engines.CONTROL_PERIOD
     assert figs["step response x: fit residual / response RMS, CoM (%)"].value == \
         pytest.approx(10.0)
 
