@@ -203,7 +203,7 @@ def _probe_rows(probes: dict) -> list[list]:
             return " / ".join(f"{x:.3g}" for x in v)
         return f"{v:.4g}"
     labels = {"load_over_weight": "ground load / weight", "points": "loaded points R / L",
-              "sole_sink_um": "sole sink into the ground R / L (um)",
+              "sole_sink_um": "sole plate origin below the surface R / L (um)",
               "bush_z_mm": "bush compression R / L (mm)",
               "bush_pitch_mrad": "bush pitch R / L (mrad)",
               "servo_error_max_mrad": "largest servo error (mrad)",
