@@ -13,6 +13,10 @@ from .cprograms import CALLS, GROUP_TITLES
 
 TARGETS = {"doStep_median_ns": 3000.0, "doStep_p99_ns": 6000.0, "allocations": 0,
            "real_time_factor": 3.0, "host_fmu_share": 0.10}
+# Issue 11 (the MuJoCo plant and leaner kinematics): its targets beside issue 10's above.
+TARGETS_11 = {"doStep_median_ns": 2000.0, "reference_over_fmu": 1000.0,
+              "mujoco_loop_real_time_factor": 8.0, "mujoco_not_engine_share": 0.25,
+              "pybullet_loop_real_time_factor": 1.7}
 
 
 def _f(x, fmt="{:,.0f}"):
@@ -132,6 +136,47 @@ def evaluate_targets(R: dict) -> list[dict]:
                   "measured": f"{_pct(b['host_fmu_share_of_loop'])} of the loop, "
                               f"{_pct(b['host_fmu_share_of_wall'])} of the whole run",
                   "met": b["host_fmu_share_of_loop"] <= TARGETS["host_fmu_share"]})
+    return t + _targets_11(R)
+
+
+def _targets_11(R: dict) -> list[dict]:
+    """Issue 11's targets. "Host + FMU" there is all of the loop but the engine's own step:
+    the plant's Python around the step (servos, bush, torque-limit repeats) is host work too."""
+    t, T = [], TARGETS_11
+    fr = R.get("fmu_replay")
+    if fr:
+        med = fr["per_call_ns"]["fmi2DoStep"]["median"]
+        t.append({"target": "doStep median <= 2 us (issue 11)", "key": "median11",
+                  "measured": f"{med / 1e3:.2f} us", "met": med <= T["doStep_median_ns"]})
+        if R.get("reference"):
+            ratio = R["reference"]["tick_us"]["median"] * 1e3 / med
+            t.append({"target": "NumPy reference per tick >= 1000x doStep (issue 11)",
+                      "key": "reference", "measured": f"{ratio:,.0f}x",
+                      "met": ratio >= T["reference_over_fmu"]})
+    cl = (R.get("engines") or {}).get("closed_loop", {})
+    mj, pb = cl.get("mujoco"), cl.get("pybullet")
+    if mj:
+        bound = mj.get("physics_bound_real_time_factor")
+        t.append({"target": "MuJoCo closed loop >= 8x real time, loop phases (issue 11)",
+                  "key": "mujoco_rtf",
+                  "measured": f"{mj['real_time_factor_loop']:.2f}x loop, "
+                              f"{mj['real_time_factor']:.2f}x whole run"
+                              + (f"; the engine's step alone bounds it at {bound:.2f}x"
+                                 if bound else ""),
+                  "met": mj["real_time_factor_loop"] >= T["mujoco_loop_real_time_factor"]})
+        if "not_engine_share_of_loop" in mj:
+            t.append({"target": "MuJoCo: host + FMU <= 25 % of the loop (issue 11)",
+                      "key": "mujoco_share",
+                      "measured": f"{_pct(mj['not_engine_share_of_loop'])} (all but mj_step; "
+                                  f"outside the physics phase "
+                                  f"{_pct(mj['host_fmu_share_of_loop'])})",
+                      "met": mj["not_engine_share_of_loop"] <= T["mujoco_not_engine_share"]})
+    if pb:
+        t.append({"target": "PyBullet closed loop >= 1.7x real time, loop phases (issue 11)",
+                  "key": "pybullet_rtf",
+                  "measured": f"{pb['real_time_factor_loop']:.2f}x loop, "
+                              f"{pb['real_time_factor']:.2f}x whole run",
+                  "met": pb["real_time_factor_loop"] >= T["pybullet_loop_real_time_factor"]})
     return t
 
 
@@ -162,17 +207,30 @@ def closing_notes(R: dict, targets) -> list[str]:
             f"{_pct(b['physics_share_of_loop'])} of the loop.")
     if "share" in missed and R.get("closed_loop"):
         b = R["closed_loop"]["breakdown"]
-        tp = b["per_period_us"]
-        host = sorted(((v, k) for k, v in tp.items() if k != "physics"), reverse=True)
         notes.append(
             f"- Host + FMU {b['host_fmu_us_per_period']:,.0f} us per period: the FMU calls "
             f"(fmu_set + fmu_step + fmu_get) are {_pct(b['fmu_calls_share_of_loop'])} of the "
-            f"loop; the largest host phases: "
-            + ", ".join(f"{k} {v:,.0f} us" for v, k in host[:3]) + ".")
+            f"loop; the largest host phases: {_largest_host_phases(b)}.")
+    cl = (R.get("engines") or {}).get("closed_loop", {})
+    for key, e in (("mujoco_rtf", "mujoco"), ("pybullet_rtf", "pybullet")):
+        b = cl.get(e)
+        if key in missed and b and "engine_us_per_period" in b:
+            notes.append(
+                f"- {e} loop: the engine's own step {b['engine_us_per_period']:,.0f} us per 5 ms "
+                f"period bounds it at {b['physics_bound_real_time_factor']:.2f}x; the rest of "
+                f"the {b['loop_us_per_period']:,.0f} us: the plant's work around the step "
+                f"{b['plant_overhead_us_per_period']:,.0f} us, {_largest_host_phases(b)}.")
     busy = _busy(R.get("environment", {}))
     if busy:
         notes.append(f"- Context: {busy}.")
     return notes
+
+
+def _largest_host_phases(b: dict, n: int = 3) -> str:
+    """The n costliest loop phases but the physics, of a loop_breakdown."""
+    host = sorted(((v, k) for k, v in b["per_period_us"].items() if k != "physics"),
+                  reverse=True)
+    return ", ".join(f"{k} {v:,.0f} us" for v, k in host[:n])
 
 
 def _busy(env: dict) -> str:
@@ -381,11 +439,17 @@ def engines_section(en: dict) -> Section:
     cl = en["closed_loop"]
     s.text("The paper's walk in the closed loop (the PyBullet run is group 3's):")
     s.table(["engine", "walked", "real time, whole run", "real time, loop", "physics us/period",
-             "host + FMU us/period", "host + FMU share of loop"],
+             "of it the engine's step", "host + FMU us/period", "host + FMU share of loop",
+             "all but the engine's step", "physics-bound limit"],
             [[e, "yes" if en["walked"][e] else "NO", f"{b['real_time_factor']:.2f}x",
               f"{b['real_time_factor_loop']:.2f}x", _f(b["per_period_us"]["physics"]),
-              _f(b["host_fmu_us_per_period"]), _pct(b["host_fmu_share_of_loop"])]
+              _f(b.get("engine_us_per_period")), _f(b["host_fmu_us_per_period"]),
+              _pct(b["host_fmu_share_of_loop"]), _pct(b.get("not_engine_share_of_loop")),
+              _f(b.get("physics_bound_real_time_factor"), "{:.2f}x")]
              for e, b in cl.items()])
+    s.text("Per 5 ms period of each closed loop, where the time goes (us):")
+    s.table(["engine"] + list(next(iter(cl.values()))["per_period_us"]),
+            [[e] + [_f(v) for v in b["per_period_us"].values()] for e, b in cl.items()])
     return s
 
 

@@ -25,7 +25,7 @@ def loop_breakdown(summary: dict, dt: float) -> dict:
     ticks = round(summary["sim_time"] / dt)
     wall = summary["wall_time"]
     outside_s = wall - ticks * loop_us * 1e-6
-    return {
+    out = {
         "per_period_us": {k: tp[k] for k in PHASES},
         "loop_us_per_period": loop_us,
         "ticks": ticks,
@@ -40,6 +40,18 @@ def loop_breakdown(summary: dict, dt: float) -> dict:
         "fmu_calls_share_of_loop": (tp["fmu_set"] + tp["fmu_step"] + tp["fmu_get"]) / loop_us,
         "outside_timed_phases_s": outside_s,
     }
+    eng = tp.get("physics_engine")       # the engine's own step, inside the physics phase
+    if eng:
+        # The physics phase split: the engine's own step, and the plant's Python around it
+        # (servos, bush, pushes, torque-limit repeats), which is host work a faster host
+        # removes; the physics-bound limit is the real-time factor of a loop doing nothing else.
+        out.update({
+            "engine_us_per_period": eng,
+            "plant_overhead_us_per_period": tp["physics"] - eng,
+            "not_engine_share_of_loop": (loop_us - eng) / loop_us,
+            "physics_bound_real_time_factor": (dt * 1e6) / eng,
+        })
+    return out
 
 
 def _plant(pattern, **kw):

@@ -56,7 +56,8 @@ void controller_update_calculated(ControllerState *s, RealVariables *r, const Bo
 }
 
 /* One sample of the IMU bias calibration (2.0): the pelvis attitude of the leg kinematics with
- * both soles flat on level ground, and the specific force a robot at rest so tilted reads. */
+ * both soles flat on level ground, the specific force a robot at rest so tilted reads, and the
+ * soles' midpoint seen from the pelvis in world axes (whose rate is the pelvis velocity). */
 static void calibration_sample(ControllerState *s, const RealVariables *r, const double base_p[3],
                                const double gyro[3], const double acc[3], int standing,
                                int n_samples, double kinematic_rp[2])
@@ -64,13 +65,17 @@ static void calibration_sample(ControllerState *s, const RealVariables *r, const
     const double level[3] = {0.0, 0.0, 0.0};   /* the soles in the pelvis frame */
     RobotFrames level_frames;
     robot_fk(base_p, level, r->sensor_q, &level_frames);
-    double R_B[9], gravity_body[3];
+    double R_B[9], gravity_body[3], soles_B[3], soles[3];
     pelvis_attitude_from_soles((const double (*)[9])level_frames.sole_R, kinematic_rp);
     rot_rpy(kinematic_rp[0], kinematic_rp[1], 0.0, R_B);
     const double g_world[3] = {0.0, 0.0, r->gravity};
     rot_apply_t(R_B, g_world, gravity_body);
-    imu_calibration_add(&s->imu_calibration, gyro, acc, gravity_body, standing, n_samples,
-                        r->calibration_max_gyro_bias, r->calibration_max_acc_bias);
+    for (int k = 0; k < 3; k++)
+        soles_B[k] = 0.5 * (level_frames.sole_p[0][k] + level_frames.sole_p[1][k]) - base_p[k];
+    rot_apply(R_B, soles_B, soles);
+    imu_calibration_add(&s->imu_calibration, gyro, acc, gravity_body, kinematic_rp, soles,
+                        r->dt, standing, n_samples, r->calibration_max_gyro_bias,
+                        r->calibration_max_acc_bias);
 }
 
 void controller_tick(ControllerState *s, RealVariables *r, IntegerVariables *iv,

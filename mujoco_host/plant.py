@@ -16,6 +16,7 @@ the servo joints (as the PyBullet plant: no link damping).
 from __future__ import annotations
 
 import math
+from time import perf_counter
 
 import mujoco
 import numpy as np
@@ -258,7 +259,9 @@ class Plant(PlantInterface):
                 t0 = self._step_count * self.physics_dt
                 self._apply_pushes(t0, t0 + self.physics_dt)
             mujoco.mj_getState(m, d, state, STATE)
+            t_engine = perf_counter()
             mujoco.mj_step(m, d)
+            self.engine_seconds += perf_counter() - t_engine
             over = servos.over_limit()
             history = {}
             for _ in range(LIMIT_ITERATIONS):      # the torque limit (servos.py)
@@ -267,7 +270,9 @@ class Plant(PlantInterface):
                 ctrl = servos.saturate(over, history)
                 mujoco.mj_setState(m, d, state, STATE)
                 d.ctrl[:] = ctrl
+                t_engine = perf_counter()
                 mujoco.mj_step(m, d)
+                self.engine_seconds += perf_counter() - t_engine
                 over = servos.over_limit()
             self._step_count += 1
         self._truth_cache = None

@@ -263,6 +263,7 @@ def _run(s, plant, fmu, pattern, dt, n_ticks, wall0, out_dir, name):
                    bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]")
     clock = wallclock.perf_counter
     k_done = 0
+    engine0 = plant.engine_seconds
     for k in range(n_ticks):
         t = k * dt
         t0 = clock()
@@ -309,6 +310,8 @@ def _run(s, plant, fmu, pattern, dt, n_ticks, wall0, out_dir, name):
     fmu.terminate()
 
     wall = wallclock.perf_counter() - wall0
+    # The engine's own step, a part of the physics phase (plant_interface.engine_seconds).
+    timing["physics_engine"] = plant.engine_seconds - engine0
     sim_time = k_done * dt
     summary = summarize(trace, pattern, s, fell, fall_time, fall_reason, sim_time, wall, timing,
                         k_done)
@@ -386,5 +389,8 @@ def format_summary(summary: dict) -> str:
               f"real-time factor {s['real_time_factor']:.2f}"]
     tp = s.get("time_per_period_us")
     if tp:
-        lines.append("per 5 ms period (us) " + ", ".join(f"{k} {v:.0f}" for k, v in tp.items()))
+        eng = tp.get("physics_engine")
+        lines.append("per 5 ms period (us) " + ", ".join(
+            f"{k} {v:.0f}" + (f" (engine step {eng:.0f})" if k == "physics" and eng else "")
+            for k, v in tp.items() if k != "physics_engine"))
     return "\n".join(lines)

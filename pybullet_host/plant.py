@@ -22,6 +22,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+from time import perf_counter
 
 import numpy as np
 import pybullet as p
@@ -333,7 +334,9 @@ class Plant(PlantInterface):
             if pushes:
                 t0 = self._step_count * self.physics_dt
                 self._apply_pushes(t0, t0 + self.physics_dt)
+            t_engine = perf_counter()
             p.stepSimulation(physicsClientId=cid)
+            self.engine_seconds += perf_counter() - t_engine
             self._step_count += 1
         self._truth_cache = None
         # Accelerometer: the mean acceleration of the IMU over this period.

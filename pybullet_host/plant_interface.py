@@ -48,6 +48,11 @@ class PlantInterface(abc.ABC):
     gravity: float
     physics_dt: float
     control_dt: float
+    # Wall time (s) spent inside the engine's own step (stepSimulation, mj_step) since the
+    # plant was made: the master's split of its physics phase into the engine and the plant's
+    # own work around it (servos, bush, pushes, torque-limit repeats), where `make bench`
+    # tells what a faster host could still gain.
+    engine_seconds: float = 0.0
 
     @property
     @abc.abstractmethod

@@ -81,10 +81,15 @@ class GroundTilt(C.Structure):                 # ground_tilt.h
     _fields_ = [("normal", D3), ("valid", C.c_int)]
 
 
+IMU_CALIBRATION_SPAN = 8                      # imu_calibration.h
+
+
 class ImuCalibration(C.Structure):             # imu_calibration.h
     _fields_ = [("gyro_sum", D3), ("acc_sum", D3), ("gravity_sum", D3), ("samples", C.c_int),
                 ("done", C.c_int), ("acc_rejected", C.c_int), ("gyro_bias", D3),
-                ("acc_bias", D3)]
+                ("acc_bias", D3), ("rp_first", D2), ("rp_last", D2),
+                ("soles_first", D3 * (IMU_CALIBRATION_SPAN + 1)),
+                ("soles_ring", D3 * (IMU_CALIBRATION_SPAN + 1))]
 
 
 class FootForceDifference(C.Structure):        # foot_force_difference.h
@@ -245,8 +250,8 @@ class CBlocks:
         _sig(lib, "ground_tilt_neutral", vd, P(GroundTilt), PD, PD, PD, PD)
         # imu_calibration.h
         _sig(lib, "imu_calibration_reset", vd, P(ImuCalibration))
-        _sig(lib, "imu_calibration_add", vd, P(ImuCalibration), PD, PD, PD, C.c_int, C.c_int,
-             D, D)
+        _sig(lib, "imu_calibration_add", vd, P(ImuCalibration), PD, PD, PD, PD, PD, D,
+             C.c_int, C.c_int, D, D)
         _sig(lib, "imu_calibration_apply", vd, P(ImuCalibration), PD, PD, PD, PD)
         _sig(lib, "pelvis_attitude_from_soles", vd, P(D9), PD)
         # posture_start.h
@@ -513,10 +518,11 @@ class CBlocks:
         self.raw.imu_calibration_reset(C.byref(s))
         return s
 
-    def imu_calibration_add(self, s, gyro, acc, gravity_body, standing, n_samples, max_gyro,
-                            max_acc):
+    def imu_calibration_add(self, s, gyro, acc, gravity_body, rp, soles, dt, standing,
+                            n_samples, max_gyro, max_acc):
         self.raw.imu_calibration_add(C.byref(s), v(3, gyro), v(3, acc), v(3, gravity_body),
-                                     int(standing), int(n_samples), max_gyro, max_acc)
+                                     v(2, rp), v(3, soles), dt, int(standing), int(n_samples),
+                                     max_gyro, max_acc)
 
     def imu_calibration_apply(self, s, gyro, acc):
         go, ao = D3(), D3()

@@ -1,5 +1,6 @@
 """Robustness: the paper's walk (0.265 m / 1.1 s) on flat ground with imperfect sensors and a
-wrong mass model: white sensor noise, each IMU bias alone and both, F/T sample dropouts
+wrong mass model: white sensor noise, each IMU bias alone and both (and calibrated standing at
+the start, docs/controller.md 2.0), F/T sample dropouts
 (RunSettings.sensor_model, seeded), plant masses scaled against the FMU's nominal model
 (mass_scale) and a payload on the chest that the FMU does not know of, against the nominal
 run."""
@@ -18,6 +19,7 @@ STEPS = 10
 QUICK_STEPS = 4
 SEED = 0
 PAYLOAD_LINK, PAYLOAD_KG = "CHEST_Y_LINK", 5.0
+CALIBRATED = {"enable.imu_calibration": True}
 # (key, label, RunSettings options)
 CASES = [
     ("nominal", "nominal", {}),
@@ -31,6 +33,13 @@ CASES = [
      {"sensor_model": SensorModel(bias={"gyro": 0.005}, seed=SEED)}),
     ("imu_bias", "both IMU biases: gyro 0.005 rad/s, acc 0.1 m/s^2 on each axis",
      {"sensor_model": SensorModel(bias={"gyro": 0.005, "acc": 0.1}, seed=SEED)}),
+    # The same biases with the standing calibration of docs/controller.md 2.0 (off by default)
+    ("acc_bias_calibrated", "accelerometer bias 0.1 m/s^2 on each axis, calibrated standing "
+                            "at the start (enable.imu_calibration)",
+     {"sensor_model": SensorModel(bias={"acc": 0.1}, seed=SEED), "fmu_parameters": CALIBRATED}),
+    ("imu_bias_calibrated", "both IMU biases, calibrated standing at the start",
+     {"sensor_model": SensorModel(bias={"gyro": 0.005, "acc": 0.1}, seed=SEED),
+      "fmu_parameters": CALIBRATED}),
     ("ft_dropout", "F/T dropout: 20 % of the samples lost (last value held)",
      {"sensor_model": SensorModel(dropout={"ft": 0.2}, seed=SEED)}),
     ("mass_light", "plant mass -10 % (FMU keeps the nominal mass)", {"mass_scale": 0.9}),
@@ -96,6 +105,13 @@ def run(ctx: Context) -> Section:
         dc = v["rms_com_error_mm"].get("y", math.nan) - n["rms_com_error_mm"].get("y", math.nan)
         findings.append(f"- {k}: ZMP RMS x {dz:+.1f} mm, CoM RMS y {dc:+.1f} mm against the "
                         f"nominal run.")
+    for raw, cal in (("acc_bias", "acc_bias_calibrated"), ("imu_bias", "imu_bias_calibrated")):
+        if raw in metrics and cal in metrics:
+            a, b = metrics[raw], metrics[cal]
+            findings.append(
+                f"- {cal}: the standing calibration (docs/controller.md 2.0) against {raw}: ZMP "
+                f"RMS x / y {_xy(a, 'rms_zmp_error_mm')} -> {_xy(b, 'rms_zmp_error_mm')} mm, "
+                f"CoM RMS x / y {_xy(a, 'rms_com_error_mm')} -> {_xy(b, 'rms_com_error_mm')} mm.")
     main = [(f"robustness, walk {steps} steps: steps walked ("
              + " / ".join(k for k, *_ in cases) + ")",
              " / ".join(str(metrics[k]["steps_completed"]) for k, *_ in cases),
@@ -121,3 +137,8 @@ Commands:
 """ + "\n".join(findings) + "\n"
     return Section(title="Robustness: sensor imperfections, mass error and payload", markdown=md,
                    metrics=metrics, main_table=main)
+
+
+def _xy(m: dict, key: str) -> str:
+    v = m.get(key) or {}
+    return f"{v.get('x', math.nan):.1f} / {v.get('y', math.nan):.1f}"

@@ -24,6 +24,22 @@ def test_engines_group_measures_both_and_renders(fmu_path):
         b = en["closed_loop"][e]
         assert b["ticks"] > 0 and math.isfinite(b["real_time_factor_loop"])
         assert 0 < b["host_fmu_share_of_loop"] < 1
+        # the engine's own step is timed inside the physics phase, so it is part of it and
+        # the loop cannot beat the limit the engine alone sets
+        assert 0 < b["engine_us_per_period"] < b["per_period_us"]["physics"]
+        assert b["host_fmu_share_of_loop"] < b["not_engine_share_of_loop"] < 1
+        assert b["real_time_factor_loop"] < b["physics_bound_real_time_factor"]
     assert en["walked"]["pybullet"] and en["walked"]["mujoco"]
     text = report.render_text([report.engines_section(en)])
     assert "mujoco" in text and "pybullet" in text and "host + FMU" in text
+    assert "physics-bound limit" in text
+    # issue 11's closed-loop targets are evaluated from these figures, met or not
+    keys = {t["key"]: t for t in report.evaluate_targets({"engines": en})}
+    assert {"mujoco_rtf", "mujoco_share", "pybullet_rtf"} <= set(keys)
+    mj = en["closed_loop"]["mujoco"]
+    assert keys["mujoco_rtf"]["met"] == (mj["real_time_factor_loop"] >= 8.0)
+    # a missed loop target gets a note naming the bound the engine's step sets
+    notes = report.closing_notes({"engines": en}, list(keys.values()))
+    for key, e in (("mujoco_rtf", "mujoco"), ("pybullet_rtf", "pybullet")):
+        assert (not keys[key]["met"]) == any(n.startswith(f"- {e} loop: the engine's own step")
+                                             for n in notes)

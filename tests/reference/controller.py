@@ -26,7 +26,8 @@ from .foot_force_difference import FootForceDifference
 from .foot_torque_damping import FootDampingGains, FootTorqueDamping
 from .ground_frame import DS, NONE, SS_L, SS_R, ground_frame_from_soles, support_phase
 from .ground_tilt import GroundTilt, normal_roll_pitch
-from .imu_calibration import ImuCalibration, gravity_in_pelvis, pelvis_attitude_from_soles
+from .imu_calibration import (ImuCalibration, gravity_in_pelvis, pelvis_attitude_from_soles,
+                              soles_from_pelvis)
 from .landing_height import LandingGains, LandingHeight
 from .lipm_tracking import (LipmGains, bounded_correction, preliminary_zmp, third_pole,
                             tracking_zmp)
@@ -214,9 +215,12 @@ class ReferenceController:
             # the soles in the frame of the (level, yawed) pelvis R_B = Rz(yaw)
             B = R_rpy(0.0, 0.0, base_rpy[2])
             kinematic_rp = pelvis_attitude_from_soles([B.T @ fl.sole_R_R, B.T @ fl.sole_L_R])
+            soles = soles_from_pelvis(kinematic_rp, [B.T @ (fl.sole_R_p - base_p),
+                                                     B.T @ (fl.sole_L_p - base_p)])
             standing = phase == DS and contact[0] and contact[1]
             self.imu_calibration.add(gyro_raw, acc_raw, gravity_in_pelvis(kinematic_rp, g),
-                                     standing, n_calib, P["calibration.max_gyro_bias"],
+                                     kinematic_rp, soles, dt, standing, n_calib,
+                                     P["calibration.max_gyro_bias"],
                                      P["calibration.max_acc_bias"])
             status |= STATUS_IMU_CALIBRATING
 
