@@ -74,8 +74,8 @@ def run(ctx: Context) -> Section:
                      f"{s_off['steps_completed']}/{s_off['steps_planned']}",
                      z["x"], z["y"], c["x"], c["y"], dr["yaw_deg"]])
         metrics["grid"][f"T{T:g}_L{L:g}"] = {
-            "period_s": T, "step_length_m": L, "on": wk._metrics(s_on),
-            "off": wk._metrics(s_off), "ground_frame_on": gf, "drift_on": dr}
+            "period_s": T, "step_length_m": L, "on": wk.summary_metrics(s_on),
+            "off": wk.summary_metrics(s_off), "ground_frame_on": gf, "drift_on": dr}
     table = md_table(["period [s]", "step [m]", "speed [km/h]", "steps on", "steps off",
                       "ZMP RMS x", "ZMP RMS y", "CoM RMS x", "CoM RMS y", "yaw drift [deg]"],
                      rows)
@@ -85,7 +85,7 @@ def run(ctx: Context) -> Section:
                             f"{walked} of {len(grid)} gaits walk", "walk (issue goal)")]
     if long_walk is not None:
         s, gf, dr = measured(long_walk)
-        metrics["long_walk"] = {"summary": wk._metrics(s), "ground_frame": gf, "drift": dr}
+        metrics["long_walk"] = {"summary": wk.summary_metrics(s), "ground_frame": gf, "drift": dr}
         z, c = gf["rms_zmp_error_mm"], gf["rms_com_error_mm"]
         long_text = (
             f"\n{LONG_STEPS} steps of the paper's gait (0.265 m / 1.1 s), stabilizer on: "

@@ -133,7 +133,8 @@ def _summary_row(label, s):
             s["max_com_error_mm"]["x"], s["max_com_error_mm"]["y"]]
 
 
-def _metrics(s):
+def summary_metrics(s):
+    """The run summary's figures a report keeps (no per-phase timings)."""
     keys = ("steps_planned", "steps_completed", "fell", "fall_time", "fall_reason", "sim_time",
             "wall_time", "distance_walked", "rms_zmp_error_mm", "max_zmp_error_mm",
             "rms_com_error_mm", "max_com_error_mm")
@@ -165,7 +166,8 @@ def run(ctx) -> Section:
     dr_on, dr_off = drift(trace, pattern), drift(trace_off, pattern)
     bounds = sole_bounds_mm()
     v_real, v_pat = mean_speed(trace, pattern), pattern_speed(pattern)
-    metrics = {"steps": steps, "stabilizer_on": _metrics(s_on), "stabilizer_off": _metrics(s_off),
+    metrics = {"steps": steps, "stabilizer_on": summary_metrics(s_on),
+               "stabilizer_off": summary_metrics(s_off),
                "bounds_mm": bounds, "mean_speed_kmh": 3.6 * v_real,
                "pattern_mean_speed_kmh": 3.6 * v_pat, "fmu_parameters": TRACKING,
                "ground_frame_on": gf_on, "ground_frame_off": gf_off,
