@@ -122,8 +122,24 @@ def terrain_classes(start: float = SLOPE_START) -> list[TerrainClass]:
 # --- results ----------------------------------------------------------------------------------
 
 
+# A run that did not fall but left its CoM more than this from the pattern's (either axis, at
+# any time) did not walk the pattern: it stood or slid in place while the pattern went on.
+# Measured: the rigid plant with the landing window stands, 9 cm walked of the outdoor
+# pattern's 1.8 m, its CoM 1.7 m behind, and the stabilizer off on the side slope likewise
+# (3 cm); every run that walked stayed within 0.1 m, the 60-step walk's drift included. The
+# bound is the longest step any section walks.
+MAX_COM_ERROR_M = 0.3
+
+
+def followed_pattern(summary: dict) -> bool:
+    """The CoM stayed within MAX_COM_ERROR_M of the pattern's (true without ground truth)."""
+    e = summary.get("max_com_error_mm")
+    return not e or all(v <= 1000.0 * MAX_COM_ERROR_M for v in e.values())
+
+
 def walked_all(summary: dict) -> bool:
-    return (not summary["fell"]) and summary["steps_completed"] == summary["steps_planned"]
+    return ((not summary["fell"]) and summary["steps_completed"] == summary["steps_planned"]
+            and followed_pattern(summary))
 
 
 def bisection_outcome(b: Bisection, commands: dict) -> dict:
@@ -187,8 +203,11 @@ def _pitch_stats(trace: dict, pattern) -> dict:
 
 
 def _walked_text(summaries: list) -> str:
-    """Steps walked per start position: 10 = all, 6x = fell after 6."""
-    return " ".join(f"{s['steps_completed']}" + ("" if walked_all(s) else "x")
+    """Steps walked per start position: 10 = all, 6x = fell after 6, 10s = stood (did not fall,
+    but its CoM was left behind the pattern's: `followed_pattern`)."""
+    return " ".join(f"{s['steps_completed']}"
+                    + ("" if walked_all(s) else "x" if s["fell"] or
+                       s["steps_completed"] != s["steps_planned"] else "s")
                     for s in summaries)
 
 
@@ -267,8 +286,10 @@ start positions: the terrain begins {OFFSET_STEP * 100:g} cm further on for each
 turns by 5 degrees instead; each pavement also has its own seed), so the swing foot first meets
 it at a different gait phase. A run succeeds when it walks all {steps} steps without a fall
 (pelvis below 0.45 m above the ground under it, tilted more than 0.6 rad, or any link but the
-soles touching the ground). Success as k/n with its 95 % Wilson interval; "steps walked" lists
-each start position (x: fell); ZMP RMS (ground truth against the pattern, x / y, mm) is the
+soles touching the ground) and its CoM never more than {MAX_COM_ERROR_M:g} m from the pattern's
+(a robot standing in place while the pattern walks on has not walked it). Success as k/n with
+its 95 % Wilson interval; "steps walked" lists each start position (x: fell; s: stood, its CoM
+left behind); ZMP RMS (ground truth against the pattern, x / y, mm) is the
 median over the runs that walked.
 
 {md_table(["terrain", "stabilizer", "walked", "steps walked per start", "ZMP RMS x / y [mm]"],

@@ -50,3 +50,18 @@ def test_the_stabilizer_walks_the_short_up_slope_and_off_does_not(section):
     m = od.metrics["classes"]["up3"]
     assert m["on"]["walked"] == 1, m["on"]
     assert m["off"]["walked"] == 0 and m["off"]["fell"] == [True], m["off"]
+
+
+def test_a_robot_left_standing_has_not_walked():
+    """A run that neither fell nor missed a step but whose CoM stayed behind the pattern's (the
+    measured case: 1.71 m behind after walking 9 cm of 1.8 m) is not a success; a run within
+    the bound (the 60-step walk's 94 mm of drift) is; a run without ground truth is judged by
+    its steps alone. The per-start text marks the first 's', a fall 'x'."""
+    base = {"fell": False, "steps_completed": 10, "steps_planned": 10}
+    stood = dict(base, max_com_error_mm={"x": 1710.4, "y": 96.3})
+    walked = dict(base, max_com_error_mm={"x": 93.7, "y": 40.0})
+    fell = dict(base, fell=True, steps_completed=6, max_com_error_mm={"x": 300.0, "y": 9.0})
+    assert not outdoor.walked_all(stood) and not outdoor.followed_pattern(stood)
+    assert outdoor.walked_all(walked) and outdoor.walked_all(base)
+    assert 1000 * outdoor.MAX_COM_ERROR_M > 93.7
+    assert outdoor._walked_text([walked, stood, fell]) == "10 10s 6x"
