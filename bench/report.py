@@ -97,8 +97,7 @@ def headline(R: dict) -> dict:
                                          for n, v in c["by_workers"].items()}
         h["campaign_scaling_efficiency"] = c.get("scaling_efficiency")
     if R.get("reference") and fr:
-        h["reference_over_fmu"] = (R["reference"]["tick_us"]["median"] * 1e3
-                                   / fr["per_call_ns"]["fmi2DoStep"]["median"])
+        h["reference_over_fmu"] = _reference_over_fmu(R)
     if R.get("fmpy") and fr:
         pc = R["fmpy"]["per_call_ns"]
         h["six_calls_per_period_ns"] = {p: pc[p]["period"]["median"]
@@ -139,6 +138,12 @@ def evaluate_targets(R: dict) -> list[dict]:
     return t + _targets_11(R)
 
 
+def _reference_over_fmu(R: dict) -> float:
+    """The NumPy reference's median tick over the FMU's median doStep."""
+    return (R["reference"]["tick_us"]["median"] * 1e3
+            / R["fmu_replay"]["per_call_ns"]["fmi2DoStep"]["median"])
+
+
 def _targets_11(R: dict) -> list[dict]:
     """Issue 11's targets. "Host + FMU" there is all of the loop but the engine's own step:
     the plant's Python around the step (servos, bush, torque-limit repeats) is host work too."""
@@ -149,7 +154,7 @@ def _targets_11(R: dict) -> list[dict]:
         t.append({"target": "doStep median <= 2 us (issue 11)", "key": "median11",
                   "measured": f"{med / 1e3:.2f} us", "met": med <= T["doStep_median_ns"]})
         if R.get("reference"):
-            ratio = R["reference"]["tick_us"]["median"] * 1e3 / med
+            ratio = _reference_over_fmu(R)
             t.append({"target": "NumPy reference per tick >= 1000x doStep (issue 11)",
                       "key": "reference", "measured": f"{ratio:,.0f}x",
                       "met": ratio >= T["reference_over_fmu"]})

@@ -4,7 +4,7 @@
  * the leg kinematics, the soles being flat on level ground: an accelerometer bias is otherwise
  * unobservable (it looks like a tilt to the attitude filter, and the posture controls would
  * lean the robot by it). The robot is not still while it stands at the start (the pattern's
- * preview shifts the CoM from the first tick, the bush settles: measured, a pelvis rate of
+ * preview shifts the CoM from the first tick: measured, a pelvis rate of
  * 0.013 rad/s and 0.05 m/s^2 of mean acceleration over the first 0.5 s), so the window's mean
  * rate and acceleration of the kinematic pelvis are taken out of the biases. */
 #ifndef IMU_CALIBRATION_H

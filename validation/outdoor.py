@@ -205,10 +205,11 @@ def _pitch_stats(trace: dict, pattern) -> dict:
 def _walked_text(summaries: list) -> str:
     """Steps walked per start position: 10 = all, 6x = fell after 6, 10s = stood (did not fall,
     but its CoM was left behind the pattern's: `followed_pattern`)."""
-    return " ".join(f"{s['steps_completed']}"
-                    + ("" if walked_all(s) else "x" if s["fell"] or
-                       s["steps_completed"] != s["steps_planned"] else "s")
-                    for s in summaries)
+    def mark(s):
+        if s["fell"] or s["steps_completed"] != s["steps_planned"]:
+            return "x"
+        return "" if followed_pattern(s) else "s"
+    return " ".join(f"{s['steps_completed']}{mark(s)}" for s in summaries)
 
 
 # --- the section ---------------------------------------------------------------------------------

@@ -80,7 +80,7 @@ def test_random_calibrations(lib, seed):
 @pytest.mark.parametrize("n", [100, 41, 5])
 def test_a_moving_pelvis_does_not_bias_the_calibration(lib, n):
     """Property: a pelvis turning at a constant rate and accelerating uniformly on its standing
-    legs (what the pattern's preview and the settling bush do at the start) leaves the biases
+    legs (what the pattern's preview makes it do at the start) leaves the biases
     found equal to the sensors' biases. The ends' velocities are differences of a quadratic
     path, exact at their spans' midpoints, so the mean acceleration is exact; what remains is
     the rotation of the pelvis over the window, which turns the mean acceleration's axes by at
