@@ -16,6 +16,9 @@ FMU3DIR := $(BUILD)/fmu3
 FMU := $(BUILD)/HRP4CStabilizer.fmu
 FMU3 := $(BUILD)/HRP4CStabilizer-fmi3.fmu
 CONTROLLER_LIB := $(BUILD)/libhrp4c_controller.so
+# The MuJoCo plant's C step loop and truth row (mujoco_host/native.py); without it the plant
+# runs their Python twins, slower.
+MUJOCO_NATIVE := $(BUILD)/mujoco_native.so
 
 CC ?= gcc
 MINGW_CC ?= x86_64-w64-mingw32-gcc
@@ -34,7 +37,7 @@ ALL_SRC := $(GLUE_SRC) $(CONTROLLER_SRC) $(GEN_SRC)
 .PHONY: all venv tools generate fmu controller-lib demo test bench validate montecarlo clean \
         gains docs interop fuzz fuzz-tools
 
-all: fmu
+all: fmu $(MUJOCO_NATIVE)
 
 # --- environment ------------------------------------------------------------
 venv: $(STAMP)
@@ -138,6 +141,10 @@ $(CONTROLLER_LIB): $(CONTROLLER_SRC) $(FMU_HDR) $(GEN_SRC) $(GEN_HDR)
 
 controller-lib: $(CONTROLLER_LIB)
 
+# Against the headers and libmujoco of the installed mujoco wheel (so after the venv).
+$(MUJOCO_NATIVE): $(STAMP) mujoco_host/step_loop.c mujoco_host/truth_row.c mujoco_host/native.py
+	$(PY) -m mujoco_host.native --out $@ --cc $(CC)
+
 # --- fuzzing -----------------------------------------------------------------
 # `make fuzz`: the FMU's sources (both glues, the core, the controller, the generated code) with
 # the fuzz target tests/fuzz/fmi_fuzz.c under clang's libFuzzer, AddressSanitizer and
@@ -173,15 +180,15 @@ interop: $(FMU) $(FMU3) $(FMI_SIM)
 	nice -n 19 $(PY) -m interop --fmi-sim $(FMI_SIM) --fmu2 $(FMU) --fmu3 $(FMU3) --out $(BUILD)/interop
 
 # --- commands of the README -------------------------------------------------
-demo: fmu
+demo: fmu $(MUJOCO_NATIVE)
 	$(PY) -m pybullet_host demo --fmu $(FMU) --out $(BUILD)/demo
 
-test: tools $(FMU) $(FMU3) $(CONTROLLER_LIB)
+test: tools $(FMU) $(FMU3) $(CONTROLLER_LIB) $(MUJOCO_NATIVE)
 	$(PY) -m pytest -q -n auto --dist loadfile --durations=20 tests
 
 # The FMU brings the venv and build/generated/ with it; the bench compiles its own C programs
 # (and the timed copy of the tick) into build/bench/ at run time, so nothing else is needed.
-bench: $(FMU)
+bench: $(FMU) $(MUJOCO_NATIVE)
 	$(PY) -m bench --fmu $(FMU) --out $(BUILD)/bench
 
 # Campaigns run on a Dask LocalCluster (one worker per core), or on an existing Dask cluster
@@ -189,14 +196,14 @@ bench: $(FMU)
 # again (or after an interruption) runs only what is missing or changed. ENGINE=mujoco runs
 # every run on the MuJoCo plant (default: PyBullet, the reference).
 CAMPAIGN_WHERE = $(if $(SCHEDULER),--scheduler $(SCHEDULER)) $(if $(ENGINE),--engine $(ENGINE))
-validate: $(FMU) $(CONTROLLER_LIB)
+validate: $(FMU) $(CONTROLLER_LIB) $(MUJOCO_NATIVE)
 	$(PY) -m validation --fmu $(FMU) --out $(BUILD)/validation $(CAMPAIGN_WHERE)
 
 # Monte Carlo robustness (validation/montecarlo.py): TRIALS samples, each walked with the
 # stabilizer on and off; about 25 s of one core per run.
 TRIALS ?= 100
 SEED ?= 1
-montecarlo: $(FMU)
+montecarlo: $(FMU) $(MUJOCO_NATIVE)
 	$(PY) -m validation montecarlo --trials $(TRIALS) --seed $(SEED) --fmu $(FMU) \
 	    --out $(BUILD)/montecarlo $(CAMPAIGN_WHERE)
 

@@ -5,9 +5,13 @@
 - the paper's closed-loop walk on each engine (the PyBullet one is group 3's recording run),
   with its loop breakdown (`throughput.loop_breakdown`): the real-time factor of the whole run
   and of the loop phases, and how much of the loop the host and the FMU take once the
-  physics is fast.
+  physics is fast; on MuJoCo also with the plant's Python twins of its C step loop and truth
+  row (mujoco_host/native.py), so the run shows what they gain.
 """
 from __future__ import annotations
+
+import contextlib
+import os
 
 from .throughput import loop_breakdown
 
@@ -22,11 +26,35 @@ def measure(fmu_path, steps: int, pybullet_summary: dict, dt: float,
            "closed_loop": {"pybullet": loop_breakdown(pybullet_summary, dt)}}
     settings = RunSettings(scenario="walk", steps=steps, stabilizer=True, progress=False,
                            engine="mujoco")
+    walked = lambda sm: (not sm["fell"]) and sm["steps_completed"] == sm["steps_planned"]  # noqa: E731
+    out["walked"] = {"pybullet": walked(pybullet_summary)}
     summary = run(settings, fmu_path).summary
     out["closed_loop"]["mujoco"] = loop_breakdown(summary, dt)
-    out["walked"] = {"mujoco": (not summary["fell"]) and
-                     summary["steps_completed"] == summary["steps_planned"],
-                     "pybullet": (not pybullet_summary["fell"]) and
-                     pybullet_summary["steps_completed"] == pybullet_summary["steps_planned"]}
+    out["walked"]["mujoco"] = walked(summary)
+    out["mujoco_native"] = summary.get("plant_native")
+    if summary.get("plant_native") == "c":
+        # The same walk with the plant's Python twins of its C parts (mujoco_host/native.py),
+        # in the same run: what the C step loop and truth row gain.
+        with _environment(HRP4C_MUJOCO_NATIVE="off"):
+            twin = run(settings, fmu_path).summary
+        out["closed_loop"][PYTHON_TWIN] = loop_breakdown(twin, dt)
+        out["walked"][PYTHON_TWIN] = walked(twin)
     out["physics_steps"] = physics_steps
     return out
+
+
+PYTHON_TWIN = "mujoco, Python loop and truth"
+
+
+@contextlib.contextmanager
+def _environment(**values):
+    old = {k: os.environ.get(k) for k in values}
+    os.environ.update(values)
+    try:
+        yield
+    finally:
+        for k, v in old.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v

@@ -10,6 +10,7 @@ from pathlib import Path
 from pybullet_host.trace import jsonable
 
 from .cprograms import CALLS, GROUP_TITLES
+from .engines import PYTHON_TWIN
 
 TARGETS = {"doStep_median_ns": 3000.0, "doStep_p99_ns": 6000.0, "allocations": 0,
            "real_time_factor": 3.0, "host_fmu_share": 0.10}
@@ -452,6 +453,12 @@ def engines_section(en: dict) -> Section:
               _pct(b["host_fmu_share_of_loop"]), _pct(b.get("not_engine_share_of_loop")),
               _f(b.get("physics_bound_real_time_factor"), "{:.2f}x")]
              for e, b in cl.items()])
+    native = en.get("mujoco_native")
+    if native is not None:
+        s.text(f"The MuJoCo plant's step loop and truth row ran in "
+               f"{'C (mujoco_host/native.py)' if native == 'c' else 'Python: the C library is not built'}"
+               + (f"; the row '{PYTHON_TWIN}' is the same walk with their Python twins."
+                  if PYTHON_TWIN in cl else "."))
     s.text("Per 5 ms period of each closed loop, where the time goes (us):")
     s.table(["engine"] + list(next(iter(cl.values()))["per_period_us"]),
             [[e] + [_f(v) for v in b["per_period_us"].values()] for e, b in cl.items()])

@@ -1,6 +1,10 @@
 """Simulator truth of the MuJoCo plant (the same `GroundTruth` as the PyBullet plant's, so
-traces have the same `truth.*` columns)."""
+traces have the same `truth.*` columns). `measure_row` is the reference; the master's loop
+takes the row from truth_row.c (`TruthRow`) where the native library is built."""
 from __future__ import annotations
+
+import ctypes
+import math
 
 import mujoco
 import numpy as np
@@ -87,3 +91,49 @@ def measure(plant, zmp_height: float | None) -> GroundTruth:
     return GroundTruth.from_row(row, R_B, {s: R.copy() for s, R in sole_R.items()},
                                 q=d.qpos[plant._qadr].copy(), dq=d.qvel[plant._dadr].copy(),
                                 tau=plant.servos.force())
+
+
+class _Layout(ctypes.Structure):
+    _fields_ = [("base_body", ctypes.c_int), ("chest_body", ctypes.c_int),
+                ("sole_body", ctypes.c_int * 2), ("has_bush", ctypes.c_int),
+                ("bush_qadr", (ctypes.c_int * 3) * 2)]
+
+
+def declare(lib) -> None:
+    lib.truth_row.restype = None
+    lib.truth_row.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.POINTER(_Layout),
+                              ctypes.c_double, ctypes.c_double,
+                              ctypes.POINTER(ctypes.c_double)]
+    lib.truth_row_columns.restype = ctypes.c_int
+    if lib.truth_row_columns() != len(TRUTH_COLUMNS):
+        raise RuntimeError(f"truth_row.c writes {lib.truth_row_columns()} columns, "
+                           f"TRUTH_COLUMNS has {len(TRUTH_COLUMNS)}")
+
+
+class TruthRow:
+    """truth_row.c bound to one plant: `into(plant, zmp_height, out)` writes the row of
+    `measure_row(plant, zmp_height, out)` (the same values up to the order of the sums)."""
+
+    def __init__(self, lib, plant):
+        self.lib = lib
+        sole = [plant._contact_body[s] for s in ("R", "L")]
+        bush = [[0, 0, 0], [0, 0, 0]]
+        if plant.bush is not None:
+            for k, s in enumerate(("R", "L")):
+                i = plant.bush.sides.index(s)
+                bush[k] = [int(a) for a in plant.bush.qadr[3 * i:3 * i + 3]]
+        self.layout = _Layout(plant._base_body, plant._chest_body, (ctypes.c_int * 2)(*sole),
+                              int(plant.bush is not None),
+                              ((ctypes.c_int * 3) * 2)(*[(ctypes.c_int * 3)(*b) for b in bush]))
+        self._layout_ref = ctypes.byref(self.layout)
+        self._m, self._d = plant.model._address, plant.data._address
+        self._out = None
+
+    def into(self, plant, zmp_height: float | None, out: np.ndarray) -> None:
+        if self._out is None or self._out[0] is not out:
+            if out.dtype != np.float64 or not out.flags.c_contiguous or out.size < len(TRUTH_COLUMNS):
+                raise ValueError("the truth row must be a contiguous float64 vector of "
+                                 f"{len(TRUTH_COLUMNS)}")
+            self._out = (out, out.ctypes.data_as(ctypes.POINTER(ctypes.c_double)))
+        self.lib.truth_row(self._m, self._d, self._layout_ref, plant.time,
+                           math.nan if zmp_height is None else float(zmp_height), self._out[1])

@@ -7,7 +7,10 @@ plant's multibody into MJCF), with the same public interface
 (`pybullet_host.ground_truth.GroundTruth`) and standing placement (`pybullet_host.placement`,
 which runs on this plant's forward kinematics). Engine-specific parts: the servos
 (`servos.py`), the bush (`foot_bush.py`), the contacts and the solver (`contact.py`), the
-sensors (`sensors.py`), the truth (`ground_truth.py`), snapshots (`snapshot.py`).
+sensors (`sensors.py`), the truth (`ground_truth.py`), snapshots (`snapshot.py`). The physics
+steps of a period and the truth row run in C where `native.py` finds its library built
+(`step_loop.c`, `truth_row.c`: the same computations as `_run_python` and
+`ground_truth.measure_row`, which remain the reference and the fallback).
 
 Physics: MuJoCo's defaults except where `contact.py` says (the discrete integrator, Newton,
 elliptic cones, 1 ms step), gravity -9.81, self-collision off, no joint damping or friction on
@@ -31,12 +34,12 @@ from pybullet_host.sensors import SensorModel
 from pybullet_host.terrain import Flat, Terrain
 from robot_model import URDF_PATH
 
-from . import contact
+from . import contact, native, step_loop
 from .foot_bush import FootBush
-from .ground_truth import measure, measure_row, update_kinematics
+from .ground_truth import TruthRow, measure, measure_row, update_kinematics
 from .model import BASE_LINK, build_mjcf
 from .sensors import ForceTorque, base_state
-from .servos import LIMIT_ITERATIONS, VelocityServos
+from .servos import BAND_FACTOR, LIMIT_ITERATIONS, VelocityServos
 
 GRAVITY = 9.81
 CONTROL_DT = 0.005
@@ -97,6 +100,7 @@ class Plant(PlantInterface):
         self._state_buffer = np.empty(mujoco.mj_stateSize(self.model, STATE))
 
         self._step_count = 0
+        self._pushed = False      # xfrc_applied may hold a push (the Python loop set it)
         self._sensor_cache = None
         self._truth_cache = None
         try:
@@ -161,9 +165,28 @@ class Plant(PlantInterface):
             dadr = {s: [m.jnt_dofadr[joint(n)] for n in names]
                     for s, names in mj.bush_joints.items()}
             self.bush = FootBush(d, qadr, dadr)
+        self._bind_native()
         sens = {s: m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, f"{s}_force")]
                 for s in pm.ft_link}
         self.ft = ForceTorque(d, sens)
+
+    def _bind_native(self) -> None:
+        """The C parts (native.py: the physics steps' loop, the truth row) where they are
+        built for this MuJoCo, else their Python twins: `native` says which ("c", "python"),
+        `native_why` why not C."""
+        lib, why = native.load()
+        self._step_loop = self._truth_row = None
+        self.native, self.native_why = "python", why
+        if lib is not None and self.servos.madr is not None:
+            self._step_loop = step_loop.StepLoop(lib, self.model, self.data, self.servos,
+                                                 BAND_FACTOR)
+            self._truth_row = TruthRow(lib, self)
+            self.native, self.native_why = "c", None
+
+    def use_python(self) -> None:
+        """Run the Python twins from now on (the reference of the C parts, tests)."""
+        self._step_loop = self._truth_row = None
+        self.native, self.native_why = "python", "chosen (use_python)"
 
     def _update_masses(self) -> None:
         m = self.model
@@ -249,6 +272,31 @@ class Plant(PlantInterface):
         return self._step_count * self.physics_dt
 
     def _run(self, q_cmd: np.ndarray, n: int) -> None:
+        d = self.data
+        if self._step_loop is not None and not self._pushes_near(n):
+            self._run_c(q_cmd, n)
+        else:
+            self._run_python(q_cmd, n)
+        self._truth_cache = None
+        _, R_imu, v_imu, _ = base_state(d)
+        self._imu_acc = (v_imu - self._imu_v) / (n * self.physics_dt)
+        # The mean body rate over the period (see pybullet_host.plant: a sampled rate aliases
+        # the soles' vibration into an attitude drift).
+        self._imu_gyro = rotation_vector(self._imu_R.T @ R_imu) / (n * self.physics_dt)
+        self._imu_v, self._imu_R = v_imu, R_imu
+        self._sensor_cache = None
+
+    def _pushes_near(self, n: int) -> bool:
+        """A push acts within a step of this period's n steps (the Python loop applies it)."""
+        if not len(self.disturbances):
+            return False
+        t0 = self._step_count * self.physics_dt
+        return bool(self.disturbances.active(t0 - self.physics_dt,
+                                             t0 + (n + 1) * self.physics_dt))
+
+    def _run_python(self, q_cmd: np.ndarray, n: int) -> None:
+        """The period's steps in Python (the reference of step_loop.c, and the loop with
+        pushes)."""
         m, d = self.model, self.data
         pushes = len(self.disturbances) > 0
         servos = self.servos
@@ -258,31 +306,49 @@ class Plant(PlantInterface):
             if pushes:
                 t0 = self._step_count * self.physics_dt
                 self._apply_pushes(t0, t0 + self.physics_dt)
+                self._pushed = True
             mujoco.mj_getState(m, d, state, STATE)
             t_engine = perf_counter()
             mujoco.mj_step(m, d)
             self.engine_seconds += perf_counter() - t_engine
-            over = servos.over_limit()
-            history = {}
-            for _ in range(LIMIT_ITERATIONS):      # the torque limit (servos.py)
-                if over is None:
-                    break
-                ctrl = servos.saturate(over, history)
-                mujoco.mj_setState(m, d, state, STATE)
-                d.ctrl[:] = ctrl
-                t_engine = perf_counter()
-                mujoco.mj_step(m, d)
-                self.engine_seconds += perf_counter() - t_engine
-                over = servos.over_limit()
+            self._limit_repeats(servos.over_limit())
             self._step_count += 1
-        self._truth_cache = None
-        _, R_imu, v_imu, _ = base_state(d)
-        self._imu_acc = (v_imu - self._imu_v) / (n * self.physics_dt)
-        # The mean body rate over the period (see pybullet_host.plant: a sampled rate aliases
-        # the soles' vibration into an attitude drift).
-        self._imu_gyro = rotation_vector(self._imu_R.T @ R_imu) / (n * self.physics_dt)
-        self._imu_v, self._imu_R = v_imu, R_imu
-        self._sensor_cache = None
+
+    def _run_c(self, q_cmd: np.ndarray, n: int) -> None:
+        """The period's steps in C (step_loop.c: the same operations as `_run_python`);
+        a step whose torque passed the limit comes back here for its repeats."""
+        servos, loop = self.servos, self._step_loop
+        q0, dq, ff = servos.plan(q_cmd, n)
+        loop.begin(q0, dq, q_cmd, servos._vel, n, ff, self._state_buffer)
+        if self._pushed:
+            self.data.xfrc_applied[:] = 0.0   # as the Python loop leaves it after a push
+            self._pushed = False
+        first = 1
+        while first <= n:
+            k, engine = loop.run(first)
+            self.engine_seconds += engine
+            if k == 0:
+                break
+            self._limit_repeats(servos.over_limit())
+            first = k + 1
+        self._step_count += n
+        servos.finish(q_cmd, loop.target.copy())
+
+    def _limit_repeats(self, over) -> None:
+        """The torque limit (servos.py): the step just made is repeated from the saved state
+        with the targets of the joints `over` corrected, until none passes its limit."""
+        m, d, servos = self.model, self.data, self.servos
+        history = {}
+        for _ in range(LIMIT_ITERATIONS):
+            if over is None:
+                break
+            ctrl = servos.saturate(over, history)
+            mujoco.mj_setState(m, d, self._state_buffer, STATE)
+            d.ctrl[:] = ctrl
+            t_engine = perf_counter()
+            mujoco.mj_step(m, d)
+            self.engine_seconds += perf_counter() - t_engine
+            over = servos.over_limit()
 
     def _apply_pushes(self, t0: float, t1: float) -> None:
         """Each push as a world force at its point, i.e. xfrc_applied (force and torque about
@@ -338,7 +404,10 @@ class Plant(PlantInterface):
         return gt
 
     def _measure_row(self, zmp_height: float | None, out: np.ndarray) -> None:
-        measure_row(self, zmp_height, out)
+        if self._truth_row is not None:
+            self._truth_row.into(self, zmp_height, out)
+        else:
+            measure_row(self, zmp_height, out)
 
     def link_frame(self, name: str):
         """World pose (p, R) of a link's URDF frame at the current state."""

@@ -125,17 +125,28 @@ class VelocityServos:
         self._target = self.q_ref.copy()
         self._vel = np.zeros_like(self.q_ref)
 
-    def interpolate(self, q_cmd: np.ndarray, n: int):
-        """Targets for each of the next `n` physics steps along the line from the current
-        reference to `q_cmd` (yields before each step; the caller calls `command()`);
-        `q_cmd` is the reference afterwards. The target is the reference at the start of the
-        tick when the slope is fed forward (see pybullet_host.servos)."""
+    def plan(self, q_cmd: np.ndarray, n: int) -> tuple:
+        """The line of the next `n` physics steps, from the current reference to `q_cmd`:
+        (q0, dq, ff), the target of step i (1..n) being q_cmd when k = i - 1 + ff equals n,
+        else q0 + dq k; sets the fed-forward velocity. The target is the reference at the
+        start of the tick when the slope is fed forward (see pybullet_host.servos)."""
         dq = (q_cmd - self.q_ref) / n
         self._vel = dq / self.physics_dt if self.velocity_feedforward else np.zeros_like(dq)
-        q0 = self.q_ref
-        ff = 0 if self.velocity_feedforward else 1
+        return self.q_ref, dq, 0 if self.velocity_feedforward else 1
+
+    def finish(self, q_cmd: np.ndarray, last_target: np.ndarray) -> None:
+        """After the period's steps: `q_cmd` is the reference, `last_target` the target the
+        last step held."""
+        self._target = last_target
+        self.q_ref = np.asarray(q_cmd, float).copy()
+
+    def interpolate(self, q_cmd: np.ndarray, n: int):
+        """Targets for each of the next `n` physics steps along the line of `plan` (yields
+        before each step; the caller calls `command()`); `q_cmd` is the reference
+        afterwards."""
+        q0, dq, ff = self.plan(q_cmd, n)
         for i in range(1, n + 1):
             k = i - 1 + ff
             self._target = q_cmd if k == n else q0 + dq * k
             yield
-        self.q_ref = np.asarray(q_cmd, float).copy()
+        self.finish(q_cmd, self._target)

@@ -316,6 +316,9 @@ def _run(s, plant, fmu, pattern, dt, n_ticks, wall0, out_dir, name):
     summary = summarize(trace, pattern, s, fell, fall_time, fall_reason, sim_time, wall, timing,
                         k_done)
     summary["snapshots"] = snapshots
+    # Which code stepped the plant: the MuJoCo plant's C parts or their Python twins
+    # (mujoco_host/native.py); None for a plant that has no such choice.
+    summary["plant_native"] = getattr(plant, "native", None)
     result = RunResult(trace=trace, summary=summary, pattern=pattern)
     if out_dir is not None:
         metadata = {"settings": s.describe(), "fmu": str(fmu.path), "summary": summary,

@@ -13,6 +13,10 @@ from bench import engines, report  # noqa: E402
 from pybullet_host.master import RunSettings, run  # noqa: E402
 
 
+def mj_ticks(en):
+    return en["closed_loop"]["mujoco"]["ticks"]
+
+
 def test_engines_group_measures_both_and_renders(fmu_path):
     # the PyBullet row is group 3's recording run: any closed-loop summary stands in for it
     pyb = run(RunSettings(scenario="stand", stand_start=0.1, stand_end=0.2, progress=False),
@@ -30,7 +34,12 @@ def test_engines_group_measures_both_and_renders(fmu_path):
         assert b["host_fmu_share_of_loop"] < b["not_engine_share_of_loop"] < 1
         assert b["real_time_factor_loop"] < b["physics_bound_real_time_factor"]
     assert en["walked"]["pybullet"] and en["walked"]["mujoco"]
+    # the MuJoCo walk ran on the plant's C parts, and again on their Python twins
+    assert en["mujoco_native"] == "c"
+    twin = en["closed_loop"][engines.PYTHON_TWIN]
+    assert en["walked"][engines.PYTHON_TWIN] and twin["ticks"] == mj_ticks(en)
     text = report.render_text([report.engines_section(en)])
+    assert engines.PYTHON_TWIN in text and "ran in C" in text
     assert "mujoco" in text and "pybullet" in text and "host + FMU" in text
     assert "physics-bound limit" in text
     # issue 11's closed-loop targets are evaluated from these figures, met or not
