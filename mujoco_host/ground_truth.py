@@ -84,10 +84,16 @@ def measure_row(plant, zmp_height: float | None, out: np.ndarray) -> tuple:
 
 def measure(plant, zmp_height: float | None) -> GroundTruth:
     """The truth of `plant` (a `mujoco_host.plant.Plant`) now; `zmp_height` as in
-    Plant.ground_truth."""
+    Plant.ground_truth. Its row is the plant's (`Plant._measure_row`: truth_row.c where it is
+    built), so the GroundTruth's trace values are the master's row bit for bit."""
     row = np.empty(len(TRUTH_COLUMNS))
-    R_B, sole_R = measure_row(plant, zmp_height, row)
     d = plant.data
+    if plant._truth_row is not None:
+        plant._truth_row.into(plant, zmp_height, row)
+        _, R_B, _, _ = base_state(d)
+        sole_R = {s: d.xmat[b].reshape(3, 3) for s, b in plant._contact_body.items()}
+    else:
+        R_B, sole_R = measure_row(plant, zmp_height, row)
     return GroundTruth.from_row(row, R_B, {s: R.copy() for s, R in sole_R.items()},
                                 q=d.qpos[plant._qadr].copy(), dq=d.qvel[plant._dadr].copy(),
                                 tau=plant.servos.force())
