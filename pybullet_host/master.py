@@ -319,6 +319,9 @@ def _run(s, plant, fmu, pattern, dt, n_ticks, wall0, out_dir, name):
     # Which code stepped the plant: the MuJoCo plant's C parts or their Python twins
     # (mujoco_host/native.py); None for a plant that has no such choice.
     summary["plant_native"] = getattr(plant, "native", None)
+    # s in the engine's own step over the whole run (placement and settling included): what a
+    # campaign of such runs costs whatever the host does (validation/campaign_cli.py).
+    summary["engine_seconds"] = plant.engine_seconds
     result = RunResult(trace=trace, summary=summary, pattern=pattern)
     if out_dir is not None:
         metadata = {"settings": s.describe(), "fmu": str(fmu.path), "summary": summary,

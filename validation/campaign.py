@@ -207,6 +207,10 @@ class Campaign:
         self.runs = 0          # runs executed by this campaign (submitted functions included)
         self.reused = 0        # runs answered by the on-disk cache
         self.batches: list[int] = []   # runs executed per batch: at most that many workers help
+        # Worker seconds of the executed runs (master.run's wall time) and, of them, the
+        # physics engine's own steps (the summaries' engine_seconds).
+        self.run_seconds = 0.0
+        self.engine_seconds = 0.0
         self.client = None
         self._cluster = None
         self._cache = None
@@ -353,6 +357,8 @@ class Campaign:
                 except Exception as e:
                     raise RunFailed(self._failure_text(j, e)) from e
                 o = self._store(j, key, record)
+                self.run_seconds += float(o.summary.get("wall_time") or 0.0)
+                self.engine_seconds += float(o.summary.get("engine_seconds") or 0.0)
                 k = settings_key(j.settings)
                 self._memo[k] = o
                 for name in waiting[k]:

@@ -56,5 +56,14 @@ def campaign_text(campaign: Campaign, wall_s: float) -> str:
              if campaign.cache_dir is not None else " (no run cache)")
     widest = (f"; its widest batch had {max(campaign.batches)} runs (more workers than that "
               f"would not have shortened it)" if campaign.batches else "")
+    floor = ""
+    if campaign.runs and campaign.engine_seconds > 0:
+        # The engine's steps cannot be shared out finer than over the workers: a floor of
+        # this campaign that no change to the host, the FMU or the scheduling lowers.
+        n = f" / {campaign.workers} workers = {campaign.engine_seconds / campaign.workers / 60:.1f} min" \
+            if campaign.workers else ""
+        floor = (f". The executed runs took {campaign.run_seconds / 60:.1f} min of worker time, "
+                 f"{campaign.engine_seconds / 60:.1f} min{n} of it in the physics engine's own "
+                 f"step (the part no faster host removes)")
     return (f"{campaign.runs} closed-loop runs executed{cache}, in {wall_s / 60:.1f} min on "
-            f"{campaign.where()}{widest}")
+            f"{campaign.where()}{widest}{floor}")

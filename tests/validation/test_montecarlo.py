@@ -160,6 +160,7 @@ def test_montecarlo_command_end_to_end(fmu_path, tmp_path, cluster, capsys):
     assert mc.main(argv) == 0
     out = capsys.readouterr().out
     assert "2 closed-loop runs executed, 0 reused from the run cache" in out
+    assert "of it in the physics engine's own step" in out
     data = json.loads((tmp_path / "mc" / "report.json").read_text())
     assert data["on"]["n"] == data["off"]["n"] == 1
     row = (tmp_path / "mc" / "trials.csv").read_text().splitlines()[1].split(",")
@@ -171,7 +172,9 @@ def test_montecarlo_command_end_to_end(fmu_path, tmp_path, cluster, capsys):
     assert "python -m validation montecarlo --trials 1 --seed 3 --steps 1" in text
     # Again: every run comes from the cache, the report is the same.
     assert mc.main(argv) == 0
-    assert "0 closed-loop runs executed, 2 reused" in capsys.readouterr().out
+    again_out = capsys.readouterr().out
+    assert "0 closed-loop runs executed, 2 reused" in again_out
+    assert "physics engine" not in again_out       # nothing executed, no engine time to tell
     again = json.loads((tmp_path / "mc" / "report.json").read_text())
     assert {k: again[k] for k in ("on", "off", "paired")} == \
         {k: data[k] for k in ("on", "off", "paired")}
