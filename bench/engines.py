@@ -26,11 +26,10 @@ def measure(fmu_path, steps: int, pybullet_summary: dict, dt: float,
            "closed_loop": {"pybullet": loop_breakdown(pybullet_summary, dt)}}
     settings = RunSettings(scenario="walk", steps=steps, stabilizer=True, progress=False,
                            engine="mujoco")
-    walked = lambda sm: (not sm["fell"]) and sm["steps_completed"] == sm["steps_planned"]  # noqa: E731
-    out["walked"] = {"pybullet": walked(pybullet_summary)}
+    out["walked"] = {"pybullet": _walked(pybullet_summary)}
     summary = run(settings, fmu_path).summary
     out["closed_loop"]["mujoco"] = loop_breakdown(summary, dt)
-    out["walked"]["mujoco"] = walked(summary)
+    out["walked"]["mujoco"] = _walked(summary)
     out["mujoco_native"] = summary.get("plant_native")
     if summary.get("plant_native") == "c":
         # The same walk with the plant's Python twins of its C parts (mujoco_host/native.py),
@@ -38,12 +37,16 @@ def measure(fmu_path, steps: int, pybullet_summary: dict, dt: float,
         with _environment(HRP4C_MUJOCO_NATIVE="off"):
             twin = run(settings, fmu_path).summary
         out["closed_loop"][PYTHON_TWIN] = loop_breakdown(twin, dt)
-        out["walked"][PYTHON_TWIN] = walked(twin)
+        out["walked"][PYTHON_TWIN] = _walked(twin)
     out["physics_steps"] = physics_steps
     return out
 
 
 PYTHON_TWIN = "mujoco, Python loop and truth"
+
+
+def _walked(summary: dict) -> bool:
+    return (not summary["fell"]) and summary["steps_completed"] == summary["steps_planned"]
 
 
 @contextlib.contextmanager

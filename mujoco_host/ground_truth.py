@@ -137,7 +137,8 @@ class TruthRow:
 
     def into(self, plant, zmp_height: float | None, out: np.ndarray) -> None:
         if self._out is None or self._out[0] is not out:
-            if out.dtype != np.float64 or not out.flags.c_contiguous or out.size < len(TRUTH_COLUMNS):
+            if (out.dtype != np.float64 or not out.flags.c_contiguous
+                    or out.size < len(TRUTH_COLUMNS)):
                 raise ValueError("the truth row must be a contiguous float64 vector of "
                                  f"{len(TRUTH_COLUMNS)}")
             self._out = (out, out.ctypes.data_as(ctypes.POINTER(ctypes.c_double)))

@@ -1,7 +1,7 @@
 """The C loop of the MuJoCo plant's physics steps (step_loop.c), bound to one plant.
 
 `native.load()` gives the library; where it is missing or built for another MuJoCo the plant
-runs its Python loop, which does the same steps (`Plant.step_loop` tells which runs).
+runs its Python loop, which does the same steps (`Plant.native` tells which runs).
 """
 from __future__ import annotations
 

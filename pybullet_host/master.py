@@ -48,6 +48,8 @@ SCENARIOS = {"walk": "paper_walk", "outdoor": "outdoor_walk", "turn90": "turn90"
 SCENARIOS.update({name: name for name in list(SCENARIOS.values())})
 # Phases of the loop, timed for the summary and `make bench`.
 TIMED = ("sensors", "fmu_set", "fmu_step", "fmu_get", "physics", "truth", "record")
+# The summary's keys that are wall-clock measurements: the rest of a summary is deterministic.
+TIMING_KEYS = ("wall_time", "real_time_factor", "time_per_period_us", "engine_seconds")
 
 
 @dataclass

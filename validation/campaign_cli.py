@@ -60,8 +60,10 @@ def campaign_text(campaign: Campaign, wall_s: float) -> str:
     if campaign.runs and campaign.engine_seconds > 0:
         # The engine's steps cannot be shared out finer than over the workers: a floor of
         # this campaign that no change to the host, the FMU or the scheduling lowers.
-        n = f" / {campaign.workers} workers = {campaign.engine_seconds / campaign.workers / 60:.1f} min" \
-            if campaign.workers else ""
+        n = ""
+        if campaign.workers:
+            per_worker = campaign.engine_seconds / campaign.workers / 60
+            n = f" / {campaign.workers} workers = {per_worker:.1f} min"
         floor = (f". The executed runs took {campaign.run_seconds / 60:.1f} min of worker time, "
                  f"{campaign.engine_seconds / 60:.1f} min{n} of it in the physics engine's own "
                  f"step (the part no faster host removes)")

@@ -24,7 +24,7 @@ import time
 import dask
 import pytest
 
-from pybullet_host.master import RunSettings, run
+from pybullet_host.master import TIMING_KEYS, RunSettings, run
 from pybullet_host.sensors import SensorModel
 from validation.campaign import Campaign, Job, RunFailed
 from validation.cluster import ClusterError
@@ -33,7 +33,7 @@ from validation.run_identity import sha256_file
 from validation.run_task import FmuRef, local_fmu
 
 # Wall-clock measurements of the machine, not results of the run.
-TIMING = ("wall_time", "real_time_factor", "time_per_period_us")
+TIMING = TIMING_KEYS       # the summary's wall-clock figures (pybullet_host.master)
 
 
 def stand(**kw) -> RunSettings:
