@@ -10,8 +10,8 @@
 """
 from __future__ import annotations
 
-import contextlib
 import os
+from unittest import mock
 
 from .throughput import loop_breakdown
 
@@ -21,43 +21,26 @@ ENGINES = ("pybullet", "mujoco")
 def measure(fmu_path, steps: int, pybullet_summary: dict, dt: float,
             physics_steps: int = 1000) -> dict:
     from mujoco_host.step_cost import measure as step_cost
-    from pybullet_host.master import RunSettings, run
+    from pybullet_host.master import RunSettings, completed, run
     out = {"physics": {e: step_cost(e, physics_steps) for e in ENGINES},
            "closed_loop": {"pybullet": loop_breakdown(pybullet_summary, dt)}}
     settings = RunSettings(scenario="walk", steps=steps, stabilizer=True, progress=False,
                            engine="mujoco")
-    out["walked"] = {"pybullet": _walked(pybullet_summary)}
+    out["walked"] = {"pybullet": completed(pybullet_summary)}
     summary = run(settings, fmu_path).summary
     out["closed_loop"]["mujoco"] = loop_breakdown(summary, dt)
-    out["walked"]["mujoco"] = _walked(summary)
+    out["walked"]["mujoco"] = completed(summary)
     out["mujoco_native"] = summary.get("plant_native")
     if summary.get("plant_native") == "c":
         # The same walk with the plant's Python twins of its C parts (mujoco_host/native.py),
         # in the same run: what the C step loop and truth row gain.
-        with _environment(HRP4C_MUJOCO_NATIVE="off"):
+        with mock.patch.dict(os.environ, {"HRP4C_MUJOCO_NATIVE": "off"}):
             twin = run(settings, fmu_path).summary
         out["closed_loop"][PYTHON_TWIN] = loop_breakdown(twin, dt)
-        out["walked"][PYTHON_TWIN] = _walked(twin)
+        out["walked"][PYTHON_TWIN] = completed(twin)
     out["physics_steps"] = physics_steps
     return out
 
 
 PYTHON_TWIN = "mujoco, Python loop and truth"
 
-
-def _walked(summary: dict) -> bool:
-    return (not summary["fell"]) and summary["steps_completed"] == summary["steps_planned"]
-
-
-@contextlib.contextmanager
-def _environment(**values):
-    old = {k: os.environ.get(k) for k in values}
-    os.environ.update(values)
-    try:
-        yield
-    finally:
-        for k, v in old.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v

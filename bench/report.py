@@ -455,10 +455,11 @@ def engines_section(en: dict) -> Section:
              for e, b in cl.items()])
     native = en.get("mujoco_native")
     if native is not None:
-        s.text(f"The MuJoCo plant's step loop and truth row ran in "
-               f"{'C (mujoco_host/native.py)' if native == 'c' else 'Python: the C library is not built'}"
-               + (f"; the row '{PYTHON_TWIN}' is the same walk with their Python twins."
-                  if PYTHON_TWIN in cl else "."))
+        where = ("C (mujoco_host/native.py)" if native == "c"
+                 else "Python: the C library is not built")
+        twin = (f"; the row '{PYTHON_TWIN}' is the same walk with their Python twins"
+                if PYTHON_TWIN in cl else "")
+        s.text(f"The MuJoCo plant's step loop and truth row ran in {where}{twin}.")
     s.text("Per 5 ms period of each closed loop, where the time goes (us):")
     s.table(["engine"] + list(next(iter(cl.values()))["per_period_us"]),
             [[e] + [_f(v) for v in b["per_period_us"].values()] for e, b in cl.items()])

@@ -177,7 +177,7 @@ class Plant(PlantInterface):
         lib, why = native.load()
         self._step_loop = self._truth_row = None
         self.native, self.native_why = "python", why
-        if lib is not None and self.servos.madr is not None:
+        if lib is not None:
             self._step_loop = step_loop.StepLoop(lib, self.model, self.data, self.servos,
                                                  BAND_FACTOR)
             self._truth_row = TruthRow(lib, self)

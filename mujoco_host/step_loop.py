@@ -36,8 +36,9 @@ def _ptr(a: np.ndarray, kind):
 
 
 class StepLoop:
-    """The C loop bound to one plant's model, data and servos. The arrays it points into are
-    kept here (`_keep`), so they live as long as the loop."""
+    """The C loop bound to one plant's model, data and servos (with their gains `kv` and
+    inertia addresses `madr`). The arrays it points into are kept here (`_keep`), so they live
+    as long as the loop."""
 
     def __init__(self, lib, model, data, servos, band_factor: float):
         self.lib, self.model, self.data = lib, model, data
@@ -47,9 +48,8 @@ class StepLoop:
         has_effort = servos.effort is not None
         n = len(servos.qadr)
         zeros = np.zeros(n)
-        keep = {"qadr": i32(servos.qadr), "dadr": i32(servos.dadr),
-                "madr": i32(servos.madr if servos.madr is not None else np.zeros(n)),
-                "kv": f64(servos.kv if servos.kv is not None else zeros),
+        keep = {"qadr": i32(servos.qadr), "dadr": i32(servos.dadr), "madr": i32(servos.madr),
+                "kv": f64(servos.kv),
                 "effort_kv": f64(servos._effort_kv) if has_effort else zeros,
                 "effort_dt": f64(servos._effort_dt) if has_effort else zeros,
                 "limit": f64(servos._limit) if has_effort else zeros}

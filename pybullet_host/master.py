@@ -332,6 +332,11 @@ def _run(s, plant, fmu, pattern, dt, n_ticks, wall0, out_dir, name):
     return result
 
 
+def completed(summary: dict) -> bool:
+    """A run's summary says every planned step landed, without a fall."""
+    return (not summary["fell"]) and summary["steps_completed"] == summary["steps_planned"]
+
+
 def summarize(trace, pattern, s, fell, fall_time, fall_reason, sim_time, wall, timing, ticks):
     """Steps completed, fall, distance, tracking errors (ground truth vs pattern), speed."""
     d = trace.as_dict()

@@ -52,7 +52,7 @@ from pathlib import Path
 import numpy as np
 
 from pybullet_host.disturbances import GaitPush
-from pybullet_host.master import RunSettings
+from pybullet_host.master import RunSettings, completed
 from pybullet_host.plant_model import Payload
 from pybullet_host.sensors import SensorModel
 from pybullet_host.terrain import Board, Slope, Tiles
@@ -216,11 +216,6 @@ def draw(trial: int, seed: int, steps: int = STEPS, groups=GROUPS,
     return Sample(trial, seed, f, on)
 
 
-def walked(summary: dict) -> bool:
-    """Success: every planned step walked, no fall."""
-    return (not summary["fell"]) and summary["steps_completed"] == summary["steps_planned"]
-
-
 @dataclass
 class Trial:
     """A sample and its two runs' summaries and commands."""
@@ -232,11 +227,11 @@ class Trial:
 
     @property
     def on_walked(self) -> bool:
-        return walked(self.on)
+        return completed(self.on)
 
     @property
     def off_walked(self) -> bool:
-        return walked(self.off)
+        return completed(self.off)
 
 
 def run_trials(campaign, samples: list[Sample], desc: str = "monte carlo") -> list[Trial]:

@@ -19,7 +19,7 @@ from typing import Callable
 
 import numpy as np
 
-from pybullet_host.master import RunSettings, make_pattern
+from pybullet_host.master import RunSettings, completed, make_pattern
 from pybullet_host.terrain import Board, Slope, Tiles
 
 from .campaign import Bisection, Job
@@ -138,8 +138,7 @@ def followed_pattern(summary: dict) -> bool:
 
 
 def walked_all(summary: dict) -> bool:
-    return ((not summary["fell"]) and summary["steps_completed"] == summary["steps_planned"]
-            and followed_pattern(summary))
+    return completed(summary) and followed_pattern(summary)
 
 
 def bisection_outcome(b: Bisection, commands: dict) -> dict:
@@ -206,7 +205,7 @@ def _walked_text(summaries: list) -> str:
     """Steps walked per start position: 10 = all, 6x = fell after 6, 10s = stood (did not fall,
     but its CoM was left behind the pattern's: `followed_pattern`)."""
     def mark(s):
-        if s["fell"] or s["steps_completed"] != s["steps_planned"]:
+        if not completed(s):
             return "x"
         return "" if followed_pattern(s) else "s"
     return " ".join(f"{s['steps_completed']}{mark(s)}" for s in summaries)

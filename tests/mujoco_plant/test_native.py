@@ -18,7 +18,7 @@ import pytest
 from pybullet_host.disturbances import Push
 from pybullet_host.ground_truth import TRUTH_COLUMNS
 
-TRUTH_ATOL = 1e-11       # N, m, rad: ~10x the rounding bound of the docstring
+TRUTH_ATOL = 1e-11       # N, m, rad: about 6x the rounding bound of the docstring
 
 
 @pytest.fixture(scope="module")
