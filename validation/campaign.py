@@ -143,15 +143,47 @@ def command_line(s: RunSettings, name: str = "trace", out: str = "build/runs") -
 class Bisection:
     """Find the largest value in [lo, hi] for which `survives(summary)` holds, to `resolution`,
     assuming survival is monotone in the value (it holds below some threshold). `make_job`
-    builds the run of a value. `lo` is assumed survivable and checked first."""
+    builds the run of a value. `lo` is assumed survivable and checked first.
+
+    With `starts` > 1 a value is tried from that many start positions or gait phases
+    (`make_job(value, k)` for k = 0 .. starts - 1, run side by side) and survives when at least
+    `needed` of them do (default: all): outcomes that flip between neighbouring settings are
+    then bracketed on a success fraction, not on one lucky run. A trial's summary is then the
+    first failed start's (or the first start's when enough survived); `fractions` holds every
+    value's per-start outcomes."""
     name: str
-    make_job: Callable[[float], Job]
+    make_job: Callable[..., Job]
     lo: float
     hi: float
     resolution: float
     survives: Callable[[dict], bool] = field(default=lambda s: not s["fell"])
+    starts: int = 1
+    needed: int | None = None
     trials: list = field(default_factory=list)   # (value, survived, summary)
     commands: dict = field(default_factory=dict)  # value -> the command that repeats its trial
+    fractions: dict = field(default_factory=dict)  # value -> [(survived, summary) per start]
+
+    def __post_init__(self):
+        if self.starts < 1:
+            raise ValueError(f"{self.name}: starts must be at least 1, not {self.starts}")
+        if self.needed is not None and not 1 <= self.needed <= self.starts:
+            raise ValueError(f"{self.name}: needed must lie in 1 .. starts = {self.starts}, "
+                             f"not {self.needed}")
+
+    def jobs(self, value: float) -> list[Job]:
+        """The runs of one trial, named <search>_<value> (_<start> with several starts)."""
+        if self.starts == 1:
+            return [dataclasses.replace(self.make_job(value), name=f"{self.name}_{value:g}")]
+        return [dataclasses.replace(self.make_job(value, k), name=f"{self.name}_{value:g}_{k}")
+                for k in range(self.starts)]
+
+    def judge(self, value: float, summaries: list[dict]) -> tuple[bool, dict]:
+        """Whether the trial of `value` survived, and the summary that stands for it."""
+        each = [bool(self.survives(s)) for s in summaries]
+        self.fractions[value] = list(zip(each, summaries))
+        ok = sum(each) >= (self.starts if self.needed is None else self.needed)
+        failed = [s for e, s in zip(each, summaries) if not e]
+        return ok, (summaries[0] if ok or not failed else failed[0])
 
     def result(self) -> float | None:
         ok = [v for v, s, _ in self.trials if s]
@@ -430,8 +462,9 @@ class Campaign:
     def bisect(self, searches: list[Bisection], desc: str = "bisections") -> list[Bisection]:
         """Run all searches side by side (check lo; if it survives check hi; then halve
         [lo, hi] until hi - lo <= resolution): each round runs the next trial of every
-        unfinished search in one batch, so the workers stay busy. Trials are named
-        <search>_<value>; their commands go to Bisection.commands."""
+        unfinished search, all its start positions, in one batch, so the workers stay busy.
+        Trials are named as `Bisection.jobs` names them; the command of each trial's first
+        run goes to Bisection.commands."""
         state = {b.name: [b.lo, b.hi, "check_lo"] for b in searches}
         while True:
             pending = []
@@ -440,16 +473,16 @@ class Campaign:
                 if phase == "done":
                     continue
                 value = lo if phase == "check_lo" else hi if phase == "check_hi" else 0.5 * (lo + hi)
-                job = dataclasses.replace(b.make_job(value), name=f"{b.name}_{value:g}")
-                pending.append((b, value, job))
+                pending.append((b, value, b.jobs(value)))
             if not pending:
                 break
-            outs = self.run([j for _, _, j in pending], desc)
-            for b, value, job in pending:
-                o = outs[job.name]
-                ok = bool(b.survives(o.summary))
-                b.trials.append((value, ok, o.summary))
-                b.commands[value] = command_line(job.settings, job.name, str(self.out_dir))
+            outs = self.run([j for _, _, jobs in pending for j in jobs], desc)
+            for b, value, jobs in pending:
+                ok, summary = b.judge(value, [outs[j.name].summary for j in jobs])
+                b.trials.append((value, ok, summary))
+                # the command of the run as executed: on the campaign's engine
+                b.commands[value] = command_line(self._on_engine(jobs[0].settings),
+                                                 jobs[0].name, str(self.out_dir))
                 lo, hi, phase = state[b.name]
                 if phase == "check_lo":
                     state[b.name] = [lo, hi, "check_hi" if ok else "done"]

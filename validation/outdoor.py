@@ -154,7 +154,11 @@ def bisection_outcome(b: Bisection, commands: dict) -> dict:
                                "steps_planned": x["steps_planned"], "fell": x["fell"],
                                "fall_time": x["fall_time"]} for v, s, x in b.trials],
             "command_survived": commands.get(res) if res is not None else None,
-            "command_failed": commands.get(fail_above) if fail_above is not None else None}
+            "command_failed": commands.get(fail_above) if fail_above is not None else None,
+            # several starts per value: how many survived of how many, and each start's steps
+            "fractions": [{"value": v, "survived": sum(e for e, _ in each), "starts": len(each),
+                           "steps_walked": [x["steps_completed"] for _, x in each]}
+                          for v, each in sorted(b.fractions.items())] if b.starts > 1 else []}
 
 
 def fmt_result(o: dict, unit: str, scale: float = 1.0, digits: int = 1) -> str:
@@ -165,7 +169,12 @@ def fmt_result(o: dict, unit: str, scale: float = 1.0, digits: int = 1) -> str:
 
 
 def trials_text(o: dict, scale: float = 1.0, fmt: str = "g") -> str:
-    """Trials as value + (survived) or value x(steps walked, fall time) (failed)."""
+    """Trials as value + (survived) or value x(steps walked, fall time) (failed); with several
+    starts per value, value +/x k/n (the starts that walked)."""
+    if o.get("fractions"):
+        walked = {v for v, s in o["trials"] if s}
+        return "; ".join(f"{format(f['value'] * scale, fmt)}{'+' if f['value'] in walked else 'x'}"
+                         f" {f['survived']}/{f['starts']}" for f in o["fractions"])
     out = []
     for t in o["trial_details"]:
         v = format(t["value"] * scale, fmt)

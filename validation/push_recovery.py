@@ -1,6 +1,6 @@
 """Push recovery: the largest impulse (0.1 s pushes at the pelvis) the robot survives standing
 in double support (forward, backward, sideways) and walking (sideways, outward of the support
-foot in the middle of a single support), by bisection, with the stabilizer on and off, against
+foot at five phases of a single support), by bisection, with the stabilizer on and off, against
 the capture-point bound m * omega * d.
 
 The bound: a LIPM of mass m and natural frequency omega = sqrt(g / z_c) starting at rest with
@@ -17,7 +17,7 @@ import math
 import numpy as np
 from scipy.spatial import ConvexHull
 
-from pybullet_host.disturbances import Push
+from pybullet_host.disturbances import GaitPush, Push
 from pybullet_host.master import RunSettings, make_pattern
 from robot_model import load_model
 
@@ -28,14 +28,21 @@ from .report import Context, Section, md_table
 GRAVITY = 9.81
 DURATION = 0.1            # s, every push
 STAND_PUSH_T = 1.0        # s after the start of the stand scenario (it stands 5 s)
-WALK_STEPS = 3            # outdoor pattern; the push in the middle of the 2nd single support
+WALK_STEPS = 3            # outdoor pattern; the push in the 2nd single support (the R foot)
+WALK_PUSH_STEP = 2
+# Walking, each impulse is tried at five phases of that single support (its start, as a share
+# of the single support) and counts as survived when four of them walk: the outcome depends on
+# where in the step the push comes. The bound is taken at the middle (0.5).
+WALK_PHASES = (0.3, 0.4, 0.5, 0.6, 0.7)
+WALK_NEEDED = 4
+QUICK_WALK_PHASES = (0.5,)
 # Standing pushes: key -> (label, azimuth deg). All four: the stance is symmetric but the
 # robot's mass distribution and the terrain's contact need not be.
 DIRECTIONS = {"forward": ("forward", 0.0), "backward": ("backward", 180.0),
               "left": ("sideways (left)", 90.0), "right": ("sideways (right)", -90.0)}
 # Ranges as multiples of the bound: [0, HI_FACTOR * bound] in 2**LEVELS intervals.
 HI_FACTOR = 1.35
-LEVELS = 3
+LEVELS = 4                # 16 intervals: about 1 N s standing forward, 0.9 N s walking
 QUICK_LEVELS = 1
 
 
@@ -81,8 +88,14 @@ def walk_push_time(pattern):
     return t, ph.stance[support], ("R", "L")[support]
 
 
-def walk_settings(on: bool, impulse: float, t_push: float, az_deg: float) -> RunSettings:
-    return od.walk_settings(on, None, WALK_STEPS, pushes=pushes_of(impulse, az_deg, t_push))
+def walk_settings(on: bool, impulse: float, phase: float, az_deg: float, **kw) -> RunSettings:
+    """The walking push of `impulse` N s at `phase` of the second single support (none for 0);
+    kw: other RunSettings (the plant sensitivity's plant profile and bush)."""
+    a = math.radians(az_deg)
+    pushes = [] if impulse <= 0 else [
+        GaitPush(force=impulse / DURATION, direction=(math.cos(a), math.sin(a), 0.0),
+                 step=WALK_PUSH_STEP, phase=phase, duration=DURATION)]
+    return od.walk_settings(on, None, WALK_STEPS, pushes=pushes, **kw)
 
 
 def run(ctx: Context) -> Section:
@@ -105,17 +118,20 @@ def run(ctx: Context) -> Section:
     az_walk = -90.0 if side == "R" else 90.0
     poly_walk = sole_corners(walk_p.footsteps[fs_idx], sole)
 
-    cases = []   # (key, label, az, d, make(on, J))
+    phases = QUICK_WALK_PHASES if quick else WALK_PHASES
+    cases = []   # (key, label, az, d, make(on, J, start index))
     for key, (label, az) in DIRECTIONS.items():
         u = np.array([math.cos(math.radians(az)), math.sin(math.radians(az))])
         d = edge_distance(poly_stand, c_stand, u)
         cases.append((f"stand_{key}", f"standing, {label}", az, d,
-                      lambda on, J, az=az: stand_settings(on, J, az)))
+                      lambda on, J, k, az=az: stand_settings(on, J, az)))
     u = np.array([0.0, -1.0 if side == "R" else 1.0])
     d_walk = edge_distance(poly_walk, c_walk, u)
     cases.append(("walk_side", f"walking, sideways ({'right' if side == 'R' else 'left'}, "
-                               f"outward of the {side} support foot, t = {t_push:.2f} s)",
-                  az_walk, d_walk, lambda on, J: walk_settings(on, J, t_push, az_walk)))
+                               f"outward of the {side} support foot, at "
+                               f"{', '.join(f'{p:g}' for p in phases)} of its single support, "
+                               f"the middle at t = {t_push:.2f} s)",
+                  az_walk, d_walk, lambda on, J, k: walk_settings(on, J, phases[k], az_walk)))
     if quick:
         cases = [c for c in cases if c[0] in ("stand_forward", "walk_side")]
 
@@ -125,11 +141,14 @@ def run(ctx: Context) -> Section:
         bounds[key] = (d, bound)
         hi = math.ceil(HI_FACTOR * bound)
         res = hi / 2 ** levels
+        walking = key.startswith("walk")
+        starts = len(phases) if walking else 1
         for on in (True, False):
-            survives = od.walked_all if key.startswith("walk") else (lambda s: not s["fell"])
+            survives = od.walked_all if walking else (lambda s: not s["fell"])
             searches.append(Bisection(f"push_{key}_{'on' if on else 'off'}",
-                                      lambda J, make=make, on=on: Job("", make(on, J)),
-                                      0.0, float(hi), res, survives=survives))
+                                      lambda J, k=0, make=make, on=on: Job("", make(on, J, k)),
+                                      0.0, float(hi), res, survives=survives, starts=starts,
+                                      needed=min(WALK_NEEDED, starts) if walking else None))
     ctx.campaign.bisect(searches, "push bisections")
     found = {b.name: dict(od.bisection_outcome(b, b.commands), resolution=b.resolution)
              for b in searches}
@@ -182,8 +201,8 @@ def run(ctx: Context) -> Section:
         "estimated CoM velocity (filtered 40 ms). Walking, the bound counts a recovery over "
         "the current support foot, while the fixed pattern lands the other foot and shifts "
         "the weight onto it on schedule: the CoM, pushed outward of the support foot, must "
-        "then travel further to the new support, and the robot falls in the following steps "
-        "(see the fall times), not over the pushed foot.")
+        "then travel further to the new support, and the robot falls in the following steps, "
+        "not over the pushed foot.")
     above = [key for key, *_ in cases
              if found[f"push_{key}_on"]["result"] is not None
              and found[f"push_{key}_on"]["result"] >= bounds[key][1]]
@@ -209,21 +228,24 @@ def run(ctx: Context) -> Section:
                         "edge, which no ankle torque can prevent; the LIPM tracking of eq. 26 "
                         "moves the ZMP reference, but its ZMP is already at the edge.")
     if weaker:
-        findings.append(f"- Sideways standing the stabilizer on survives less than off "
+        findings.append(f"- Standing, the stabilizer on survives less than off "
                         f"({', '.join(weaker)}): the foot torque damping of eq. 14-17 yields "
                         "the feet to the measured torque (a compliant ankle), and the force "
                         "difference control of eq. 18-21 lowers the loaded leg, so the body "
-                        "rolls further before the controller pushes back than the stiff "
+                        "tilts further before the controller pushes back than the stiff "
                         "position-held robot does.")
 
     md = f"""
 Pushes of {DURATION:g} s at the pelvis origin (link BODY), horizontal. Standing: scenario
 `stand` (5 s in double support), the push at t = {STAND_PUSH_T:g} s; survives = no fall.
-Walking: the outdoor pattern with {WALK_STEPS} steps on flat ground, the push in the middle of
-the second single support (t = {t_push:.2f} s, the {side} foot supporting), outward; survives =
-no fall and all steps completed. Bisection over [0, {HI_FACTOR:g} x bound] in {2 ** levels}
+Walking: the outdoor pattern with {WALK_STEPS} steps on flat ground, the push in the second
+single support (the {side} foot supporting), outward, starting at
+{", ".join(f"{p:g}" for p in phases)} of that single support (the middle at t = {t_push:.2f} s);
+survives = no fall and all steps completed, from at least {min(WALK_NEEDED, len(phases))} of
+these {len(phases)} phases. Bisection over [0, {HI_FACTOR:g} x bound] in {2 ** levels}
 intervals; trials listed as impulse + survived / x failed, with the steps walked and the fall
-time (the zero-impulse standing run is shared by the standing directions).
+time standing (the zero-impulse run is shared by the standing directions), with the phases
+that walked (k/n) walking.
 
 The bound m omega d: m = {m:.2f} kg (`load_model().mass`), omega = sqrt(g / z_c) =
 {omega:.3f} 1/s with z_c = {stand_p.z_c:g} m (the pattern's CoM height, `lipm.z_c`), d = the

@@ -9,8 +9,8 @@ THRESHOLD = 1.37
 
 
 class StandIn(Campaign):
-    def __init__(self, out_dir):
-        super().__init__("no.fmu", out_dir)
+    def __init__(self, out_dir, engine=None):
+        super().__init__("no.fmu", out_dir, engine=engine)
         self.batches = []
 
     def run(self, jobs, desc="runs"):
@@ -36,6 +36,13 @@ def test_bisection_brackets_the_threshold_to_the_resolution(tmp_path):
     # Side by side: the first round holds the first trial of every search, named by value.
     assert c.batches[0] == ["ok_1", "top_1", "no_1.5"]
     assert set(ok.commands) == {v for v, _, _ in ok.trials}
+
+
+def test_bisection_commands_name_the_campaigns_engine(tmp_path):
+    """A trial runs on the campaign's engine whatever its settings say: so does its command."""
+    b = search("ok", 1.0, 2.0, resolution=0.5)
+    StandIn(tmp_path, engine="mujoco").bisect([b])
+    assert b.commands and all("--engine mujoco" in c for c in b.commands.values())
 
 
 def test_settings_key_ignores_display_only():

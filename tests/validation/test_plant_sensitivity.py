@@ -1,0 +1,126 @@
+"""The plant-sensitivity section's bisections over five start positions (validation/
+plant_sensitivity.py, Campaign.bisect with Bisection.starts), without physics: a stand-in
+campaign whose 'robot' walks a slope, a tile amplitude and a push up to thresholds that depend
+on the plant, with one start position that always falls on tiles. The section must bracket each
+threshold to its resolution, count a value walked at 4 of 5 starts, and report a plant that
+falls on flat ground as failing every search at its lower end."""
+import math
+
+import pytest
+
+from pybullet_host.disturbances import GaitPush
+from pybullet_host.terrain import Slope, Tiles
+from validation import plant_sensitivity as ps
+from validation import push_recovery as pr
+from validation.campaign import Bisection, Campaign, Job, Outcome
+from validation.report import Context
+
+# plant key -> (steepest slope deg, largest tile amplitude m, largest push N s); None: falls
+# on flat ground
+LIMITS = {("compliant", 0.5): (4.0, 0.005, 7.0), ("compliant", 1.0): (7.0, 0.009, 9.0),
+          ("compliant", 2.0): (5.0, 0.004, 8.0), ("compliant", 5.0): None, ("rigid", 1.0): None}
+BAD_TILE_SEED = 3       # this start falls on any tiles: 4 of 5 still walk
+
+
+class StandIn(Campaign):
+    def __init__(self, out_dir):
+        super().__init__("no.fmu", out_dir)
+        self.names = []
+
+    def run(self, jobs, desc="runs"):
+        self.names += [j.name for j in jobs]
+        return {j.name: Outcome(j.name, self.summary(j.settings), None, f"cmd {j.name}")
+                for j in jobs}
+
+    @staticmethod
+    def summary(s):
+        limits = LIMITS[(s.plant, s.bush_scale)]
+        walks = limits is not None
+        if walks and isinstance(s.terrain, Slope):
+            walks = math.degrees(s.terrain.angle) <= limits[0]
+        if walks and isinstance(s.terrain, Tiles):
+            walks = s.terrain.amplitude <= limits[1] and s.terrain.seed != BAD_TILE_SEED
+        if walks and s.pushes:
+            p = s.pushes[0]
+            assert isinstance(p, GaitPush) and p.step == pr.WALK_PUSH_STEP
+            walks = p.force * p.duration <= limits[2]
+        return {"fell": not walks, "steps_completed": s.steps if walks else 2,
+                "steps_planned": s.steps, "fall_time": None if walks else 3.0,
+                "rms_zmp_error_mm": {"x": 20.0, "y": 10.0}, "max_com_error_mm": {"x": 5.0}}
+
+
+@pytest.fixture(scope="module")
+def section(tmp_path_factory):
+    out = tmp_path_factory.mktemp("sensitivity")
+    c = StandIn(out / "runs")
+    return ps.run(Context(out / "no.fmu", out, c)), c
+
+
+def test_each_threshold_is_bracketed_to_its_resolution(section):
+    sec, _ = section
+    for key, _, profile, scale in ps.PLANTS:
+        limits = LIMITS[(profile, scale)]
+        for i, s in enumerate(ps.SEARCHES):
+            r = sec.metrics[key][s.name]
+            if limits is None:
+                assert r["result"] is None and len(r["trials"]) == 1, (key, s.name)
+                continue
+            assert limits[i] - s.resolution <= r["result"] <= limits[i], (key, s.name, r)
+            assert r["failed_at"] is not None and r["failed_at"] > limits[i]
+
+
+def test_a_value_counts_when_four_of_five_starts_walk(section):
+    sec, _ = section
+    tiles = sec.metrics["bush_x1"]["tiles"]
+    walked_levels = [f for f in tiles["fractions"] if f["value"] <= LIMITS[("compliant", 1.0)][1]]
+    assert walked_levels and all(f["survived"] == 4 and f["starts"] == 5 for f in walked_levels)
+    assert "4/5" in sec.markdown
+
+
+def test_every_start_runs(section):
+    _, c = section
+    for k in range(5):
+        assert f"sensitivity_bush_x1_slope_0_{k}" in c.names      # lo, every start position
+        assert f"sensitivity_bush_x1_push_16_{k}" in c.names      # hi, every gait phase
+
+
+def test_bisection_checks_its_start_settings():
+    with pytest.raises(ValueError, match="needed"):
+        Bisection("b", lambda v, k: Job("", None), 0.0, 1.0, 0.1, starts=5, needed=6)
+    with pytest.raises(ValueError, match="starts"):
+        Bisection("b", lambda v, k: Job("", None), 0.0, 1.0, 0.1, starts=0)
+
+
+class PushStandIn(StandIn):
+    """Standing survives up to STAND_LIMIT N s; walking up to WALK_LIMIT (on) or 2 N s (off),
+    except a push at phase 0.7, which always falls."""
+    STAND_LIMIT, WALK_LIMIT = 13.0, 8.0
+
+    @staticmethod
+    def summary(s):
+        impulse = sum(p.force * p.duration for p in s.pushes)
+        if s.scenario == "stand":
+            walks = impulse <= PushStandIn.STAND_LIMIT
+        else:
+            late = any(p.phase == 0.7 for p in s.pushes)
+            walks = not late and impulse <= (PushStandIn.WALK_LIMIT if s.stabilizer else 2.0)
+        steps = s.steps or 1
+        return {"fell": not walks, "steps_completed": steps if walks else 0,
+                "steps_planned": steps, "fall_time": None if walks else 3.0}
+
+
+def test_walking_push_is_bracketed_over_five_gait_phases(tmp_path):
+    c = PushStandIn(tmp_path / "runs")
+    sec = pr.run(Context(tmp_path / "no.fmu", tmp_path, c))
+    found = sec.metrics["bisections"]
+    on, off = found["push_walk_side_on"], found["push_walk_side_off"]
+    assert PushStandIn.WALK_LIMIT - on["resolution"] <= on["result"] <= PushStandIn.WALK_LIMIT
+    assert 2.0 - off["resolution"] <= off["result"] <= 2.0
+    assert all(f["starts"] == len(pr.WALK_PHASES) for f in on["fractions"])
+    assert {f["survived"] for f in on["fractions"]} >= {4}          # 0.7 falls, 4 of 5 walk
+    for k, phase in enumerate(pr.WALK_PHASES):
+        assert f"push_walk_side_on_0_{k}" in c.names
+    stand = found["push_stand_forward_on"]
+    assert stand["fractions"] == []                     # one run per value standing
+    assert (PushStandIn.STAND_LIMIT - stand["resolution"] <= stand["result"]
+            <= PushStandIn.STAND_LIMIT)
