@@ -220,7 +220,7 @@ void controller_tick(ControllerState *s, RealVariables *r, IntegerVariables *iv,
                               r->robot_sole_y_outer};
     ZmpDistribution dist;
     zmp_distribute(p_star_w, phase, pat.sole_p, pat.sole_R, &poly, r->zmp_polygon_margin,
-                   r->robot_mass, g, &dist);
+                   b->zmp_limit_double_support, r->robot_mass, g, &dist);
 
     /* 2.8b bumpless start: the modifications begin from the posture the robot stands in */
     if (s->tick == 0 && b->enable_posture_start) {

@@ -76,6 +76,90 @@ static void limit_to_polygon(int side, const SolePolygon *poly_full, double marg
     }
 }
 
+/* The corners of the polygon of `side` placed at sole_p with yaw, in the world. */
+static void polygon_corners(int side, const SolePolygon *poly, const double sole_p[3], double yaw,
+                            double c[4][2])
+{
+    double y_lo, y_hi;
+    polygon_y_range(side, poly, &y_lo, &y_hi);
+    const double u[4][2] = {{poly->x_min, y_lo}, {poly->x_max, y_lo}, {poly->x_max, y_hi},
+                            {poly->x_min, y_hi}};
+    const double cs = cos(yaw), sn = sin(yaw);
+    for (int k = 0; k < 4; k++) {
+        c[k][0] = sole_p[0] + cs * u[k][0] - sn * u[k][1];
+        c[k][1] = sole_p[1] + sn * u[k][0] + cs * u[k][1];
+    }
+}
+
+/* (a - o) x (b - o): > 0 when o, a, b turn counter-clockwise. */
+static double cross_2d(const double o[2], const double a[2], const double b[2])
+{
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+
+/* The ZMP p limited to the convex hull of both soles, each shrunk by `margin` (double
+ * support): p itself when inside, else the closest point of the hull's boundary. A reference
+ * beyond the toes of both feet (a push, the CoM feedback of eq. 26) would ask the soles for
+ * more torque than they can give: the measured ZMP stops at the edge and the damping of
+ * eq. 14 keeps turning the ankles towards the reference, which only tilts the body further.
+ * Eight corners, Andrew's monotone chain: a bounded loop. */
+static void limit_to_hull(const SolePolygon *poly_full, double margin, const double sole_p[2][3],
+                          const double yaw[2], const double p[2], double out[2])
+{
+    const SolePolygon inner = shrunk(poly_full, margin);
+    double pts[8][2], hull[16][2];
+    polygon_corners(0, &inner, sole_p[0], yaw[0], pts);
+    polygon_corners(1, &inner, sole_p[1], yaw[1], pts + 4);
+    for (int i = 1; i < 8; i++)             /* insertion sort by x, then y */
+        for (int j = i; j > 0 && (pts[j][0] < pts[j - 1][0]
+                                  || (pts[j][0] == pts[j - 1][0] && pts[j][1] < pts[j - 1][1]));
+             j--) {
+            const double t0 = pts[j][0], t1 = pts[j][1];
+            pts[j][0] = pts[j - 1][0];
+            pts[j][1] = pts[j - 1][1];
+            pts[j - 1][0] = t0;
+            pts[j - 1][1] = t1;
+        }
+    int n = 0;
+    for (int i = 0; i < 8; i++) {           /* lower hull */
+        while (n >= 2 && cross_2d(hull[n - 2], hull[n - 1], pts[i]) <= 0.0)
+            n--;
+        hull[n][0] = pts[i][0];
+        hull[n][1] = pts[i][1];
+        n++;
+    }
+    for (int i = 6, lower = n + 1; i >= 0; i--) {   /* upper hull */
+        while (n >= lower && cross_2d(hull[n - 2], hull[n - 1], pts[i]) <= 0.0)
+            n--;
+        hull[n][0] = pts[i][0];
+        hull[n][1] = pts[i][1];
+        n++;
+    }
+    n--;                                     /* the last point repeats the first */
+    int inside = n >= 3;
+    for (int k = 0; k < n && inside; k++)    /* counter-clockwise: p left of every edge */
+        inside = cross_2d(hull[k], hull[(k + 1) % n], p) >= 0.0;
+    if (inside) {
+        out[0] = p[0];
+        out[1] = p[1];
+        return;
+    }
+    double best = INFINITY;                  /* n >= 2: eight points, even if they coincide */
+    for (int k = 0; k < n; k++) {
+        const double *a = hull[k], *b = hull[(k + 1) % n];
+        const double ex = b[0] - a[0], ey = b[1] - a[1], len2 = ex * ex + ey * ey;
+        const double t = len2 > 0.0
+            ? clampd(((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2, 0.0, 1.0) : 0.0;
+        const double q[2] = {a[0] + t * ex, a[1] + t * ey};
+        const double d2 = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]);
+        if (d2 < best) {
+            best = d2;
+            out[0] = q[0];
+            out[1] = q[1];
+        }
+    }
+}
+
 /* Torque of a vertical force fz acting at the ZMP p, about the sole origin p_i, in the paper's
  * convention tau = (p_i - p) x f (eq. 6); world frame. */
 static void vertical_force_torque(const double p_i[3], const double p[2], double fz,
@@ -88,7 +172,7 @@ static void vertical_force_torque(const double p_i[3], const double p[2], double
 
 void zmp_distribute(const double p_ref[2], SupportPhase phase, const double sole_p[2][3],
                     const double sole_R[2][9], const SolePolygon *poly, double margin,
-                    double mass, double g, ZmpDistribution *out)
+                    int limit_ds, double mass, double g, ZmpDistribution *out)
 {
     const double yaw[2] = {rot_yaw(sole_R[0]), rot_yaw(sole_R[1])};
     double p[2] = {p_ref[0], p_ref[1]};
@@ -101,25 +185,29 @@ void zmp_distribute(const double p_ref[2], SupportPhase phase, const double sole
     } else if (phase == PHASE_SS_L) {
         limit_to_polygon(1, poly, margin, sole_p[1], yaw[1], p_ref, p);
         alpha = 0.0;
-    } else if (sole_polygon_contains(0, poly, sole_p[0], yaw[0], p)) {
-        alpha = 1.0;
-    } else if (sole_polygon_contains(1, poly, sole_p[1], yaw[1], p)) {
-        alpha = 0.0;
     } else {
-        /* eq. 7: the ratio in which the foot of the perpendicular from p divides the segment
-         * between the closest points of the two polygons. */
-        double pR[2], pL[2];
-        sole_polygon_closest(0, poly, sole_p[0], yaw[0], p, pR);
-        sole_polygon_closest(1, poly, sole_p[1], yaw[1], p, pL);
-        const double ex = pL[0] - pR[0], ey = pL[1] - pR[1];
-        const double len2 = ex * ex + ey * ey;
-        if (len2 < 1e-18) {
-            alpha = 0.5;
+        if (limit_ds)
+            limit_to_hull(poly, margin, sole_p, yaw, p_ref, p);
+        if (sole_polygon_contains(0, poly, sole_p[0], yaw[0], p)) {
+            alpha = 1.0;
+        } else if (sole_polygon_contains(1, poly, sole_p[1], yaw[1], p)) {
+            alpha = 0.0;
         } else {
-            const double t = ((p[0] - pR[0]) * ex + (p[1] - pR[1]) * ey) / len2;
-            alpha = 1.0 - clampd(t, 0.0, 1.0);
+            /* eq. 7: the ratio in which the foot of the perpendicular from p divides the
+             * segment between the closest points of the two polygons. */
+            double pR[2], pL[2];
+            sole_polygon_closest(0, poly, sole_p[0], yaw[0], p, pR);
+            sole_polygon_closest(1, poly, sole_p[1], yaw[1], p, pL);
+            const double ex = pL[0] - pR[0], ey = pL[1] - pR[1];
+            const double len2 = ex * ex + ey * ey;
+            if (len2 < 1e-18) {
+                alpha = 0.5;
+            } else {
+                const double t = ((p[0] - pR[0]) * ex + (p[1] - pR[1]) * ey) / len2;
+                alpha = 1.0 - clampd(t, 0.0, 1.0);
+            }
+            neither = 1;
         }
-        neither = 1;
     }
 
     /* eq. 4-5 with g = (0, 0, -g): the vertical ground reaction of each foot */

@@ -12,7 +12,7 @@ typedef struct {
 } SolePolygon;
 
 typedef struct {
-    double p[2];            /* the ZMP distributed (limited to the support sole in SS) */
+    double p[2];            /* the ZMP distributed (limited to the support polygon) */
     double alpha;           /* eq. 4-7 */
     double f_z[2];          /* vertical reference force of each foot (N) */
     double tau_sole[2][2];  /* reference torque x, y of each foot in its sole frame (eq. 6-13) */
@@ -26,9 +26,11 @@ int sole_polygon_contains(int side, const SolePolygon *poly, const double sole_p
 void sole_polygon_closest(int side, const SolePolygon *poly, const double sole_p[3], double yaw,
                           const double p[2], double closest[2]);
 
-/* margin: in single support the ZMP distributed is kept this far inside the support polygon. */
+/* margin: in single support the ZMP distributed is kept this far inside the support polygon;
+ * with limit_ds also in double support, inside the convex hull of both soles each shrunk by
+ * margin. */
 void zmp_distribute(const double p_ref[2], SupportPhase phase, const double sole_p[2][3],
                     const double sole_R[2][9], const SolePolygon *poly, double margin,
-                    double mass, double g, ZmpDistribution *out);
+                    int limit_ds, double mass, double g, ZmpDistribution *out);
 
 #endif

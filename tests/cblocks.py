@@ -231,8 +231,8 @@ class CBlocks:
         # zmp_distributor.h
         _sig(lib, "sole_polygon_contains", C.c_int, C.c_int, P(SolePolygon), PD, D, PD)
         _sig(lib, "sole_polygon_closest", vd, C.c_int, P(SolePolygon), PD, D, PD, PD)
-        _sig(lib, "zmp_distribute", vd, PD, C.c_int, P(D3), P(D9), P(SolePolygon), D, D, D,
-             P(ZmpDistribution))
+        _sig(lib, "zmp_distribute", vd, PD, C.c_int, P(D3), P(D9), P(SolePolygon), D, C.c_int,
+             D, D, P(ZmpDistribution))
         # damping_control.h
         _sig(lib, "damping_step", D, D, D, D, D, D, D, D, C.c_int)
         _sig(lib, "damping_step_to", D, D, D, D, D, D, D, D, D, C.c_int)
@@ -438,10 +438,11 @@ class CBlocks:
         self.raw.sole_polygon_closest(side, C.byref(poly), v(3, sole_p), yaw, v(2, p), out)
         return arr(out)
 
-    def zmp_distribute(self, p_ref, phase, sole_p, sole_R, poly, mass, g, margin=0.0):
+    def zmp_distribute(self, p_ref, phase, sole_p, sole_R, poly, mass, g, margin=0.0,
+                       limit_ds=False):
         out = ZmpDistribution()
         self.raw.zmp_distribute(v(2, p_ref), phase, soles_p(sole_p), soles_R(sole_R),
-                                C.byref(poly), margin, mass, g, C.byref(out))
+                                C.byref(poly), margin, int(limit_ds), mass, g, C.byref(out))
         return out
 
     # --- damping_control.h ---

@@ -295,7 +295,8 @@ class ReferenceController:
         poly = SolePolygon(P["robot.sole.x_min"], P["robot.sole.x_max"],
                            P["robot.sole.y_inner"], P["robot.sole.y_outer"])
         dist = zmp_distribute(p_star_W[0:2], phase, sole_p_d, sole_R_d, poly, P["robot.mass"], g,
-                              margin=P["zmp.polygon_margin"])
+                              margin=P["zmp.polygon_margin"],
+                              limit_ds=bool(P["zmp.limit_double_support"]))
 
         # 2.8b bumpless start: tick 0 starts the modifications from the measured posture
         if self.k == 0 and P["enable.posture_start"]:

@@ -68,9 +68,39 @@ def shrunk(poly, margin):
     return SolePolygon(poly.x_min + mx, poly.x_max - mx, poly.y_inner - my, poly.y_outer - my)
 
 
-def zmp_distribute(p_ref, phase, sole_p, sole_R, poly, mass, g, margin=0.0):
+def polygon_corners(side, poly, sole_p, yaw_):
+    """The 4 corners of the polygon of `side` placed at sole_p with yaw_, world x, y."""
+    y_lo, y_hi = poly.y_range(side)
+    loc = np.array([[poly.x_min, y_lo], [poly.x_max, y_lo], [poly.x_max, y_hi],
+                    [poly.x_min, y_hi]])
+    return loc @ _rot2(yaw_).T + np.asarray(sole_p, dtype=float)[0:2]
+
+
+def limit_to_hull(poly, margin, sole_p, yaws, p):
+    """p limited to the convex hull of both soles, each shrunk by `margin` (p itself when
+    inside, else the closest point of the hull's boundary); the hull by scipy's Qhull."""
+    from scipy.spatial import ConvexHull
+    inner = shrunk(poly, margin)
+    pts = np.vstack([polygon_corners(i, inner, sole_p[i], yaws[i]) for i in range(2)])
+    hull = ConvexHull(pts)
+    if np.all(hull.equations[:, :2] @ p + hull.equations[:, 2] <= 0.0):
+        return p.copy()
+    best, q_best = np.inf, None
+    for a_i, b_i in hull.simplices:
+        a, b = pts[a_i], pts[b_i]
+        e = b - a
+        t = clamp(float((p - a) @ e) / float(e @ e), 0.0, 1.0)
+        q = a + t * e
+        d = float((p - q) @ (p - q))
+        if d < best:
+            best, q_best = d, q
+    return q_best
+
+
+def zmp_distribute(p_ref, phase, sole_p, sole_R, poly, mass, g, margin=0.0, limit_ds=False):
     """margin: in single support the ZMP distributed is the point of the support polygon shrunk
-    by `margin` closest to p_ref (p_ref itself when inside); double support is not limited."""
+    by `margin` closest to p_ref (p_ref itself when inside); with limit_ds in double support the
+    point of the convex hull of both soles shrunk by `margin` closest to p_ref."""
     sole_p = np.asarray(sole_p, dtype=float)
     sole_R = np.asarray(sole_R, dtype=float)
     yaws = [yaw(sole_R[0]), yaw(sole_R[1])]
@@ -84,6 +114,8 @@ def zmp_distribute(p_ref, phase, sole_p, sole_R, poly, mass, g, margin=0.0):
             p = p_ref.copy()
         else:
             p = sole_polygon_closest(side, inner, sole_p[side], yaws[side], p_ref)
+    elif limit_ds:
+        p = limit_to_hull(poly, margin, sole_p, yaws, p_ref)
     else:
         p = p_ref.copy()
 

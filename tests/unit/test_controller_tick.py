@@ -600,13 +600,16 @@ def test_reset_restarts(fmu_path, tmp_path, scenario):
         fmu.close()
 
 
-@pytest.mark.parametrize("where", ["right sole", "left sole", "ahead of both soles"])
+@pytest.mark.parametrize("where", ["right sole", "left sole", "between the soles",
+                                   "ahead of both soles"])
 def test_reference_with_a_perfect_plant_comes_to_rest(where):
     """Physical consistency of the reference as a whole (sign conventions end to end): a plant
     that realises the reference forces and torques of the last tick exactly (F/T sensors read
     f = f^d, m = -tau^d, eq. 6 convention), with encoders and IMU equal to the pattern. Then the
     measured ZMP is the distributed ZMP, the LIPM error vanishes (p^{d*} -> p^d, eq. 26 with
-    x = x^d), and the damping controllers stay at rest."""
+    x = x^d), and the damping controllers stay at rest. Between the soles and ahead of both
+    the distributor splits by eq. 7-13; ahead of both with zmp.limit_double_support off (on,
+    that reference is moved into the soles' hull and the ZMP measured is not p^d)."""
     sc = Scenario(segments=[("stand", 1)])
     u = dict(sc.inputs[0])
     for c in ("roll", "pitch"):
@@ -633,7 +636,10 @@ def test_reference_with_a_perfect_plant_comes_to_rest(where):
         u[f"sensor.imu.acc.{c}"] = float(val)
         u[f"sensor.imu.gyro.{c}"] = 0.0
     zmp = {"right sole": soles[0][:2] + [0.03, 0.01], "left sole": soles[1][:2] - [0.02, 0.0],
+           "between the soles": (soles[0][:2] + soles[1][:2]) / 2 + [0.01, 0.005],
            "ahead of both soles": (soles[0][:2] + soles[1][:2]) / 2 + [0.15, 0.02]}[where]
+    if where == "ahead of both soles":
+        ctrl.params["zmp.limit_double_support"] = False
     u["ref.zmp.x"], u["ref.zmp.y"] = float(zmp[0]), float(zmp[1])
     Mg = ctrl.params["robot.mass"] * ctrl.params["gravity"]
     f = [Mg / 2, Mg / 2]
@@ -651,7 +657,7 @@ def test_reference_with_a_perfect_plant_comes_to_rest(where):
         tau = d.tau_sole.copy()
         if k in (300, 400):
             deltas[k] = np.r_[ctrl.foot.delta.ravel(), ctrl.force_diff.z_ctrl]
-    assert d.case_neither == (where == "ahead of both soles")
+    assert d.case_neither == (where in ("between the soles", "ahead of both soles"))
     tol = 1e-6
     assert abs(out["ctrl.zmp.x"] - zmp[0]) < tol and abs(out["ctrl.zmp.y"] - zmp[1]) < tol
     assert abs(out["est.zmp.x"] - out["ctrl.zmp.x"]) < tol

@@ -3,6 +3,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.spatial import ConvexHull
 
 from cblocks import CBlocks, assert_close, report_max_dev
 from reference import ground_frame as gf
@@ -100,10 +101,12 @@ def target(rng, sole_p, sole_R, where):
     return (sole_p[0, :2] + sole_p[1, :2]) / 2 + rng.normal(0, 0.25, 2)
 
 
-def compare(lib, p_ref, phase, sole_p, sole_R, what, margin=0.0, **kw):
+def compare(lib, p_ref, phase, sole_p, sole_R, what, margin=0.0, limit_ds=False, **kw):
     cp, rp = polys(lib, **kw)
-    out = lib.zmp_distribute(p_ref, phase, sole_p, sole_R, cp, MASS, G, margin=margin)
-    d = ref.zmp_distribute(p_ref, phase, sole_p, sole_R, rp, MASS, G, margin=margin)
+    out = lib.zmp_distribute(p_ref, phase, sole_p, sole_R, cp, MASS, G, margin=margin,
+                             limit_ds=limit_ds)
+    d = ref.zmp_distribute(p_ref, phase, sole_p, sole_R, rp, MASS, G, margin=margin,
+                           limit_ds=limit_ds)
     assert bool(out.case_neither) == d.case_neither, f"{what}: case_neither"
     assert_close(np.array(out.p[:]), d.p, f"{what}: p", BLOCK)
     assert_close(out.alpha, d.alpha, f"{what}: alpha", BLOCK)
@@ -258,3 +261,56 @@ def test_zero_margin_is_the_polygon_itself(lib):
         _, rp = polys(lib)
         c = ref.sole_polygon_closest(k % 2, rp, sole_p[k % 2], yaw(sole_R[k % 2]), p_ref)
         assert np.allclose(a.p, c, atol=1e-15, rtol=0)
+
+
+@pytest.mark.parametrize("margin", [0.005, 0.01, 0.03])
+def test_double_support_limit_to_the_hull_of_both_soles(lib, margin):
+    """zmp.limit_double_support: in double support the ZMP distributed is the point of the
+    convex hull of both soles (each shrunk by `margin`) closest to p_ref, p_ref itself when
+    inside. C (monotone chain) vs the reference (scipy's Qhull) on random stances, yaws and
+    references, and the properties: the point lies in the hull, p_ref is kept when inside, and
+    no point of the hull is closer to p_ref (checked against a dense sampling of its corners'
+    segments). Margins above zero only: with none, a limited point lands exactly on a sole's
+    outer edge, where "inside that sole" (eq. 6) or "in neither" (eq. 7-13) is decided by the
+    last bit of the rounding, differently by the two implementations."""
+    rng = np.random.default_rng(61 + int(margin * 1000))
+    _, rp = polys(lib)
+    inner = ref.shrunk(rp, margin)
+    n_kept = n_limited = 0
+    for k in range(400):
+        phase = (gf.DS, gf.NONE)[k % 2]
+        sole_p, sole_R = feet(rng, "normal")
+        yaws = [yaw(sole_R[0]), yaw(sole_R[1])]
+        p_ref = target(rng, sole_p, sole_R, (0, 1, "between", "any")[(k // 2) % 4])
+        d = compare(lib, p_ref, phase, sole_p, sole_R, f"hull margin {margin} case {k}",
+                    margin=margin, limit_ds=True)
+        pts = np.vstack([ref.polygon_corners(i, inner, sole_p[i], yaws[i]) for i in range(2)])
+        hull = ConvexHull(pts)
+        inside = np.all(hull.equations[:, :2] @ p_ref + hull.equations[:, 2] <= 0.0)
+        assert np.all(hull.equations[:, :2] @ d.p + hull.equations[:, 2] <= 1e-12), k
+        if inside:
+            assert np.array_equal(d.p, p_ref[:2]), k
+            n_kept += 1
+            continue
+        n_limited += 1
+        # nothing on the hull's boundary is closer (a sampling of every edge)
+        t = np.linspace(0.0, 1.0, 201)[:, None]
+        dist = min(np.min(np.linalg.norm(pts[a] + t * (pts[b] - pts[a]) - p_ref[:2], axis=1))
+                   for a, b in hull.simplices)
+        assert np.linalg.norm(d.p - p_ref[:2]) <= dist + 1e-12, k
+    assert n_kept > 40 and n_limited > 40, (n_kept, n_limited)
+
+
+def test_double_support_limit_changes_only_double_support(lib):
+    """With limit_ds the single support results are those without it, bit for bit."""
+    rng = np.random.default_rng(62)
+    for k in range(100):
+        phase = (gf.SS_R, gf.SS_L)[k % 2]
+        sole_p, sole_R = feet(rng, "normal")
+        p_ref = target(rng, sole_p, sole_R, "any")
+        cp, _ = polys(lib)
+        a = lib.zmp_distribute(p_ref, phase, sole_p, sole_R, cp, MASS, G, margin=0.01)
+        b = lib.zmp_distribute(p_ref, phase, sole_p, sole_R, cp, MASS, G, margin=0.01,
+                               limit_ds=True)
+        assert a.p[:] == b.p[:] and a.alpha == b.alpha
+        assert np.array_equal(np.ctypeslib.as_array(a.tau_sole), np.ctypeslib.as_array(b.tau_sole))
