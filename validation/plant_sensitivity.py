@@ -154,8 +154,9 @@ than simulate a foot that flies apart when it lifts).
 {md_table(["plant", "physics step [ms]", "flat walked", "flat ZMP RMS x / y [mm]"]
           + [s.label for s in searches], rows)}
 
-Trials (value, + walked / x not, with the starts that walked; a plant that fails on flat ground
-fails the lower end of every search):
+Trials (value, + walked / x not, with the starts that walked). The lower end of the slope and
+push searches is flat ground, that of the tile search tiles tilted up to
+{od.TILE_INCLINATION_DEG:g} deg with no height amplitude:
 
 {md_table(["plant", "search", "trials"], trial_rows)}
 
