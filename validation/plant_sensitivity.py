@@ -94,7 +94,7 @@ def run(ctx: Context) -> Section:
             hi = s.resolution if quick else s.hi     # quick: the lower end and one value
             bisections[(key, s.name)] = Bisection(
                 f"sensitivity_{key}_{s.name}",
-                lambda v, k, s=s, kw=kw: Job("", s.settings(kw, v, k, start, steps)),
+                lambda v, k=0, s=s, kw=kw: Job("", s.settings(kw, v, k, start, steps)),
                 0.0, hi, s.resolution, survives=od.walked_all, starts=starts, needed=needed)
     outs = ctx.campaign.run(flats, "plant sensitivity, flat")
     ctx.campaign.bisect(list(bisections.values()), "plant sensitivity bisections")

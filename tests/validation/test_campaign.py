@@ -2,6 +2,8 @@
 whose runs are a stand-in that 'falls' above a known threshold."""
 import math
 
+import pytest
+
 from pybullet_host.master import RunSettings
 from validation.campaign import Bisection, Campaign, Job, Outcome, settings_key
 
@@ -50,3 +52,11 @@ def test_settings_key_ignores_display_only():
     assert settings_key(a) == settings_key(RunSettings(scenario="walk", steps=4, progress=False))
     assert settings_key(a) != settings_key(RunSettings(scenario="walk", steps=5))
     assert settings_key(a) != settings_key(RunSettings(scenario="walk", steps=4, mass_scale=1.1))
+
+
+def test_bisection_checks_its_start_settings():
+    """starts >= 1 and 1 <= needed <= starts, said at construction rather than in a campaign."""
+    with pytest.raises(ValueError, match="needed"):
+        Bisection("b", lambda v, k: Job("", None), 0.0, 1.0, 0.1, starts=5, needed=6)
+    with pytest.raises(ValueError, match="starts"):
+        Bisection("b", lambda v, k: Job("", None), 0.0, 1.0, 0.1, starts=0)

@@ -12,7 +12,7 @@ from pybullet_host.disturbances import GaitPush
 from pybullet_host.terrain import Slope, Tiles
 from validation import plant_sensitivity as ps
 from validation import push_recovery as pr
-from validation.campaign import Bisection, Campaign, Job, Outcome
+from validation.campaign import Campaign, Outcome
 from validation.report import Context
 
 # plant key -> (steepest slope deg, largest tile amplitude m, largest push N s); None: falls
@@ -84,43 +84,12 @@ def test_every_start_runs(section):
         assert f"sensitivity_bush_x1_push_16_{k}" in c.names      # hi, every gait phase
 
 
-def test_bisection_checks_its_start_settings():
-    with pytest.raises(ValueError, match="needed"):
-        Bisection("b", lambda v, k: Job("", None), 0.0, 1.0, 0.1, starts=5, needed=6)
-    with pytest.raises(ValueError, match="starts"):
-        Bisection("b", lambda v, k: Job("", None), 0.0, 1.0, 0.1, starts=0)
-
-
-class PushStandIn(StandIn):
-    """Standing survives up to STAND_LIMIT N s; walking up to WALK_LIMIT (on) or 2 N s (off),
-    except a push at phase 0.7, which always falls."""
-    STAND_LIMIT, WALK_LIMIT = 13.0, 8.0
-
-    @staticmethod
-    def summary(s):
-        impulse = sum(p.force * p.duration for p in s.pushes)
-        if s.scenario == "stand":
-            walks = impulse <= PushStandIn.STAND_LIMIT
-        else:
-            late = any(p.phase == 0.7 for p in s.pushes)
-            walks = not late and impulse <= (PushStandIn.WALK_LIMIT if s.stabilizer else 2.0)
-        steps = s.steps or 1
-        return {"fell": not walks, "steps_completed": steps if walks else 0,
-                "steps_planned": steps, "fall_time": None if walks else 3.0}
-
-
-def test_walking_push_is_bracketed_over_five_gait_phases(tmp_path):
-    c = PushStandIn(tmp_path / "runs")
-    sec = pr.run(Context(tmp_path / "no.fmu", tmp_path, c))
-    found = sec.metrics["bisections"]
-    on, off = found["push_walk_side_on"], found["push_walk_side_off"]
-    assert PushStandIn.WALK_LIMIT - on["resolution"] <= on["result"] <= PushStandIn.WALK_LIMIT
-    assert 2.0 - off["resolution"] <= off["result"] <= 2.0
-    assert all(f["starts"] == len(pr.WALK_PHASES) for f in on["fractions"])
-    assert {f["survived"] for f in on["fractions"]} >= {4}          # 0.7 falls, 4 of 5 walk
-    for k, phase in enumerate(pr.WALK_PHASES):
-        assert f"push_walk_side_on_0_{k}" in c.names
-    stand = found["push_stand_forward_on"]
-    assert stand["fractions"] == []                     # one run per value standing
-    assert (PushStandIn.STAND_LIMIT - stand["resolution"] <= stand["result"]
-            <= PushStandIn.STAND_LIMIT)
+def test_quick_mode_runs_one_start_per_value(tmp_path):
+    """`python -m validation --quick --only plant_sensitivity`: the default and the rigid plant,
+    the slope search's lower end and one value, one start each."""
+    c = StandIn(tmp_path / "runs")
+    sec = ps.run(Context(tmp_path / "no.fmu", tmp_path, c, quick=True))
+    assert set(k for k in sec.metrics if k.startswith(("bush", "rigid"))) == set(ps.QUICK_PLANTS)
+    slope = sec.metrics["bush_x1"]["slope"]
+    assert [v for v, _ in slope["trials"]] == [0.0, ps.SEARCHES[0].resolution]
+    assert sec.metrics["rigid"]["slope"]["result"] is None

@@ -1,0 +1,61 @@
+"""The push section's bisections (validation/push_recovery.py), without physics: a stand-in
+campaign whose robot survives pushes up to known impulses, walking except at one gait phase
+(0.7), so the walking push must be bracketed on 4 of its 5 phases, the standing ones on one run
+per value."""
+from validation import push_recovery as pr
+from validation.campaign import Campaign, Outcome
+from validation.report import Context
+
+
+class PushStandIn(Campaign):
+    """Standing survives up to STAND_LIMIT N s; walking up to WALK_LIMIT (on) or 2 N s (off),
+    except a push at phase 0.7, which always falls."""
+    STAND_LIMIT, WALK_LIMIT = 13.0, 8.0
+
+    def __init__(self, out_dir):
+        super().__init__("no.fmu", out_dir)
+        self.names = []
+
+    def run(self, jobs, desc="runs"):
+        self.names += [j.name for j in jobs]
+        return {j.name: Outcome(j.name, self.summary(j.settings), None, f"cmd {j.name}")
+                for j in jobs}
+
+    @staticmethod
+    def summary(s):
+        impulse = sum(p.force * p.duration for p in s.pushes)
+        if s.scenario == "stand":
+            walks = impulse <= PushStandIn.STAND_LIMIT
+        else:
+            late = any(p.phase == 0.7 for p in s.pushes)
+            walks = not late and impulse <= (PushStandIn.WALK_LIMIT if s.stabilizer else 2.0)
+        steps = s.steps or 1
+        return {"fell": not walks, "steps_completed": steps if walks else 0,
+                "steps_planned": steps, "fall_time": None if walks else 3.0}
+
+
+def test_walking_push_is_bracketed_over_five_gait_phases(tmp_path):
+    c = PushStandIn(tmp_path / "runs")
+    sec = pr.run(Context(tmp_path / "no.fmu", tmp_path, c))
+    found = sec.metrics["bisections"]
+    on, off = found["push_walk_side_on"], found["push_walk_side_off"]
+    assert PushStandIn.WALK_LIMIT - on["resolution"] <= on["result"] <= PushStandIn.WALK_LIMIT
+    assert 2.0 - off["resolution"] <= off["result"] <= 2.0
+    assert all(f["starts"] == len(pr.WALK_PHASES) for f in on["fractions"])
+    assert {f["survived"] for f in on["fractions"]} >= {4}          # 0.7 falls, 4 of 5 walk
+    for k, phase in enumerate(pr.WALK_PHASES):
+        assert f"push_walk_side_on_0_{k}" in c.names
+    stand = found["push_stand_forward_on"]
+    assert stand["fractions"] == []                     # one run per value standing
+    assert (PushStandIn.STAND_LIMIT - stand["resolution"] <= stand["result"]
+            <= PushStandIn.STAND_LIMIT)
+
+
+def test_push_quick_mode_runs_one_phase(tmp_path):
+    """`python -m validation --quick --only push_recovery`: the forward standing push and the
+    walking push at the middle of the single support only."""
+    c = PushStandIn(tmp_path / "runs")
+    sec = pr.run(Context(tmp_path / "no.fmu", tmp_path, c, quick=True))
+    assert set(sec.metrics["bisections"]) == {"push_stand_forward_on", "push_stand_forward_off",
+                                              "push_walk_side_on", "push_walk_side_off"}
+    assert all(n.count("_") == 4 for n in c.names if n.startswith("push_walk"))   # no phase index
