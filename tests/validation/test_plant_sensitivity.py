@@ -12,8 +12,9 @@ from pybullet_host.disturbances import GaitPush
 from pybullet_host.terrain import Slope, Tiles
 from validation import plant_sensitivity as ps
 from validation import push_recovery as pr
-from validation.campaign import Campaign, Outcome
 from validation.report import Context
+
+from stand_in import StandInCampaign
 
 # plant key -> (steepest slope deg, largest tile amplitude m, largest push N s); None: falls
 # on flat ground
@@ -22,16 +23,7 @@ LIMITS = {("compliant", 0.5): (4.0, 0.005, 7.0), ("compliant", 1.0): (7.0, 0.009
 BAD_TILE_SEED = 3       # this start falls on any tiles: 4 of 5 still walk
 
 
-class StandIn(Campaign):
-    def __init__(self, out_dir):
-        super().__init__("no.fmu", out_dir)
-        self.names = []
-
-    def run(self, jobs, desc="runs"):
-        self.names += [j.name for j in jobs]
-        return {j.name: Outcome(j.name, self.summary(j.settings), None, f"cmd {j.name}")
-                for j in jobs}
-
+class StandIn(StandInCampaign):
     @staticmethod
     def summary(s):
         limits = LIMITS[(s.plant, s.bush_scale)]

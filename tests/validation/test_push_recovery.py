@@ -3,23 +3,15 @@ campaign whose robot survives pushes up to known impulses, walking except at one
 (0.7), so the walking push must be bracketed on 4 of its 5 phases, the standing ones on one run
 per value."""
 from validation import push_recovery as pr
-from validation.campaign import Campaign, Outcome
 from validation.report import Context
 
+from stand_in import StandInCampaign
 
-class PushStandIn(Campaign):
+
+class PushStandIn(StandInCampaign):
     """Standing survives up to STAND_LIMIT N s; walking up to WALK_LIMIT (on) or 2 N s (off),
     except a push at phase 0.7, which always falls."""
     STAND_LIMIT, WALK_LIMIT = 13.0, 8.0
-
-    def __init__(self, out_dir):
-        super().__init__("no.fmu", out_dir)
-        self.names = []
-
-    def run(self, jobs, desc="runs"):
-        self.names += [j.name for j in jobs]
-        return {j.name: Outcome(j.name, self.summary(j.settings), None, f"cmd {j.name}")
-                for j in jobs}
 
     @staticmethod
     def summary(s):
