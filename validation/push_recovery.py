@@ -183,8 +183,11 @@ def run(ctx: Context) -> Section:
         bound = bounds[key][1]
         on, off = found[f"push_{key}_on"]["result"], found[f"push_{key}_off"]["result"]
         if on is None or off is None:
-            findings.append(f"- {label}: the unpushed run already fails "
-                            f"(on: {on}, off: {off}).")
+            failing = " and ".join(t for t, v in (("on", on), ("off", off)) if v is None)
+            findings.append(f"- {label}: the unpushed run already fails with the stabilizer "
+                            f"{failing}" + ("" if on is None else
+                                            f"; on survives {on:.3g} N s = {on / bound:.0%} "
+                                            "of the bound") + ".")
             continue
         ratio = on / bound
         gain = ("more than" if on > off else "the same as" if on == off else "less than")

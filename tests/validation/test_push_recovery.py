@@ -51,3 +51,21 @@ def test_push_quick_mode_runs_one_phase(tmp_path):
     assert set(sec.metrics["bisections"]) == {"push_stand_forward_on", "push_stand_forward_off",
                                               "push_walk_side_on", "push_walk_side_off"}
     assert all(n.count("_") == 4 for n in c.names if n.startswith("push_walk"))   # no phase index
+
+
+def test_an_off_walk_that_falls_unpushed_is_said_so(tmp_path):
+    """PyBullet's 3-step walk with the stabilizer off falls without a push: the finding names
+    "off" (not both) and still gives the stabilizer's result against the bound."""
+    class OffFalls(PushStandIn):
+        @staticmethod
+        def summary(s):
+            out = PushStandIn.summary(s)
+            if s.scenario != "stand" and not s.stabilizer:
+                out.update(fell=True, steps_completed=0, fall_time=2.0)
+            return out
+
+    c = OffFalls(tmp_path / "runs")
+    sec = pr.run(Context(tmp_path / "no.fmu", tmp_path, c))
+    assert sec.metrics["bisections"]["push_walk_side_off"]["result"] is None
+    line = next(x for x in sec.markdown.splitlines() if "unpushed run already fails" in x)
+    assert "with the stabilizer off;" in line and "on survives" in line
