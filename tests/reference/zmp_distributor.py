@@ -6,6 +6,7 @@ the paper's eq. 6 convention tau_i = (p_i - p) x f_i (= minus the sensor moment)
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial import ConvexHull
 
 from .ground_frame import DS, NONE, SS_L, SS_R
 from .rotation import clamp, yaw
@@ -79,7 +80,6 @@ def polygon_corners(side, poly, sole_p, yaw_):
 def limit_to_hull(poly, margin, sole_p, yaws, p):
     """p limited to the convex hull of both soles, each shrunk by `margin` (p itself when
     inside, else the closest point of the hull's boundary); the hull by scipy's Qhull."""
-    from scipy.spatial import ConvexHull
     inner = shrunk(poly, margin)
     pts = np.vstack([polygon_corners(i, inner, sole_p[i], yaws[i]) for i in range(2)])
     hull = ConvexHull(pts)
