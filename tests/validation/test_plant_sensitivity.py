@@ -66,6 +66,8 @@ def test_a_value_counts_when_four_of_five_starts_walk(section):
     tiles = sec.metrics["bush_x1"]["tiles"]
     walked_levels = [f for f in tiles["fractions"] if f["value"] <= LIMITS[("compliant", 1.0)][1]]
     assert walked_levels and all(f["survived"] == 4 and f["starts"] == 5 for f in walked_levels)
+    walked = {v for v, ok in tiles["trials"] if ok}
+    assert len(walked_levels) >= 2 and all(f["value"] in walked for f in walked_levels)
     assert "4/5" in sec.markdown
 
 
