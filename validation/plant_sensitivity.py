@@ -17,6 +17,7 @@ controller)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Callable
 
 from pybullet_host.foot_compliance import stable_physics_dt
@@ -66,14 +67,26 @@ def _walk_push(kw, impulse, k, start, steps):
     return pr.walk_settings(True, impulse, pr.WALK_PHASES[k], PUSH_AZIMUTH, **kw)
 
 
-# Ranges: the default plant walks 6 deg and +-6 mm tiles (outdoor section) and takes about
-# 9 N s walking (push section); each range runs well past that, in 8 intervals.
-SEARCHES = (
-    Search("slope", "steepest up-slope [deg]", "deg", 1.0, 12.0, 1.5, _up_slope),
-    Search("tiles", f"largest tile amplitude, max {od.TILE_INCLINATION_DEG:g} deg [mm]", "mm",
-           1000.0, 0.016, 0.002, _tiles),
-    Search("push", "largest walking side push [N s]", "N s", 1.0, 16.0, 2.0, _walk_push),
-)
+# Ranges: the default plant walks 6 deg and +-6 mm tiles (outdoor section); each range runs
+# well past that, in 8 intervals. The push's is the push section's (HI_FACTOR x the walking
+# push's capture-point bound) in 8 of its 16 intervals, so that the default plant's trials are
+# the push section's own.
+PUSH_LEVELS = 3
+
+
+@lru_cache(maxsize=1)
+def search_table() -> tuple:
+    """The section's three searches (the push range needs the walking pattern: built once)."""
+    push_hi, push_res = pr.bisection_range(pr.walking_push().bound, PUSH_LEVELS)
+    return (
+        Search("slope", "steepest up-slope [deg]", "deg", 1.0, 12.0, 1.5, _up_slope),
+        Search("tiles", f"largest tile amplitude, max {od.TILE_INCLINATION_DEG:g} deg [mm]",
+               "mm", 1000.0, 0.016, 0.002, _tiles),
+        Search("push", "largest walking side push [N s]", "N s", 1.0, push_hi, push_res,
+               _walk_push),
+    )
+
+
 QUICK_SEARCHES = ("slope",)
 
 
@@ -84,7 +97,7 @@ def run(ctx: Context) -> Section:
     starts = 1 if quick else od.OFFSETS
     needed = 1 if quick else NEEDED
     plants = [p for p in PLANTS if not quick or p[0] in QUICK_PLANTS]
-    searches = [s for s in SEARCHES if not quick or s.name in QUICK_SEARCHES]
+    searches = [s for s in search_table() if not quick or s.name in QUICK_SEARCHES]
     flats, bisections, dts = [], {}, {}
     for key, _, profile, scale in plants:
         dts[key] = dt = stable_physics_dt(plant_description(profile, scale))

@@ -9,10 +9,14 @@ v = J / m by an impulse J, keeps its capture point x + v / omega inside the poly
 stopped with the ZMP inside it, without stepping) iff J <= m omega d. The robot cannot step
 (its pattern is fixed), so m omega d is what any ankle/ZMP strategy can reach; angular momentum
 (hip/chest strategy) and the push acting at the pelvis instead of the CoM shift it somewhat.
+
+Where the robot standing survives more with the stabilizer off than on, the section tries "on"
+with a stiffer ankle (`stiff_ankle_runs`) at off's result and just above it, to measure why.
 """
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial import ConvexHull
@@ -44,6 +48,11 @@ DIRECTIONS = {"forward": ("forward", 0.0), "backward": ("backward", 180.0),
 HI_FACTOR = 1.35
 LEVELS = 4                # 16 intervals: about 1 N s standing forward, 0.9 N s walking
 QUICK_LEVELS = 1
+# Standing, where "off" survives more than "on": "on" again at off's result and at off's first
+# failure with the damping gain of eq. 14 of the push's axis (pitch forward and backward, roll
+# sideways) times this, an ankle that yields five times slower: whether the yielding ankle is
+# what "off" has over "on", and whether a stiffer one gets past "off".
+STIFF_ANKLE_FACTOR = 5.0
 
 
 def sole_corners(fs, sole):
@@ -65,37 +74,112 @@ def edge_distance(points: np.ndarray, c: np.ndarray, u: np.ndarray) -> float:
     return best
 
 
+def horizontal(az_deg: float) -> tuple:
+    """The unit vector of azimuth `az_deg` (0 forward, 90 left) in the ground plane."""
+    a = math.radians(az_deg)
+    return (math.cos(a), math.sin(a), 0.0)
+
+
 def pushes_of(impulse: float, az_deg: float, start: float) -> list:
     """One horizontal push of `impulse` N s over DURATION at the pelvis (none for 0)."""
     if impulse <= 0:
         return []
-    a = math.radians(az_deg)
-    return [Push(force=impulse / DURATION, direction=(math.cos(a), math.sin(a), 0.0),
-                 start=start, duration=DURATION)]
+    return [Push(force=impulse / DURATION, direction=horizontal(az_deg), start=start,
+                 duration=DURATION)]
 
 
-def stand_settings(on: bool, impulse: float, az_deg: float) -> RunSettings:
+def stand_settings(on: bool, impulse: float, az_deg: float,
+                   fmu_parameters: dict | None = None) -> RunSettings:
     return RunSettings(scenario="stand", stabilizer=on,
-                       pushes=pushes_of(impulse, az_deg, STAND_PUSH_T), progress=False)
+                       pushes=pushes_of(impulse, az_deg, STAND_PUSH_T),
+                       fmu_parameters=dict(fmu_parameters or {}), progress=False)
+
+
+def damping_gain_of(az_deg: float) -> str:
+    """The foot damping gain (eq. 16-17) that a push of azimuth az_deg loads: pitch for a push
+    closer to the x axis, roll for one closer to y."""
+    a = math.radians(az_deg)
+    return "D_pitch" if abs(math.cos(a)) >= abs(math.sin(a)) else "D_roll"
+
+
+def stiff_ankle_runs(ctx: Context, weaker: list, found: dict, az_of: dict) -> dict:
+    """For each standing direction where off survives more than on: on with the push axis's
+    damping gain times STIFF_ANKLE_FACTOR, at off's result and at off's first failure above it.
+    {key: {"parameter", "value", "runs": [(impulse, fell, command)]}}."""
+    from .step_response import foot_damping_defaults
+    if not weaker:
+        return {}
+    defaults = foot_damping_defaults(ctx.fmu_path)
+    jobs, plan = [], {}
+    for key in weaker:
+        gain = damping_gain_of(az_of[key])
+        value = STIFF_ANKLE_FACTOR * defaults[gain]
+        off = found[f"push_{key}_off"]
+        impulses = [v for v in (off["result"], off["failed_at"]) if v is not None]
+        plan[key] = {"parameter": f"foot_damping.{gain}", "default": defaults[gain],
+                     "value": value, "impulses": impulses}
+        for J in impulses:
+            jobs.append(Job(f"push_{key}_stiff_ankle_{J:g}",
+                            stand_settings(True, J, az_of[key], {f"foot_damping.{gain}": value})))
+    outs = ctx.campaign.run(jobs, "push, stiff ankle")
+    for key, p in plan.items():
+        p["runs"] = [(J, bool(outs[f"push_{key}_stiff_ankle_{J:g}"].summary["fell"]),
+                      outs[f"push_{key}_stiff_ankle_{J:g}"].command) for J in p["impulses"]]
+    return plan
 
 
 def walk_push_time(pattern):
-    """The middle of the second single support (the right foot supports) and its support."""
+    """The middle of the pushed single support (step WALK_PUSH_STEP, the right foot supports)
+    and its support."""
     ss = [ph for ph in pattern.plan.phases if ph.kind == "SS"]
-    ph = ss[1]
+    ph = ss[WALK_PUSH_STEP - 1]
     t = 0.5 * (ph.k_start + ph.k_end) * pattern.dt
     support = [i for i, k in enumerate(ph.stance) if k >= 0][0]
     return t, ph.stance[support], ("R", "L")[support]
 
 
 def walk_settings(on: bool, impulse: float, phase: float, az_deg: float, **kw) -> RunSettings:
-    """The walking push of `impulse` N s at `phase` of the second single support (none for 0);
+    """The walking push of `impulse` N s at `phase` of single support WALK_PUSH_STEP (none for 0);
     kw: other RunSettings (the plant sensitivity's plant profile and bush)."""
-    a = math.radians(az_deg)
     pushes = [] if impulse <= 0 else [
-        GaitPush(force=impulse / DURATION, direction=(math.cos(a), math.sin(a), 0.0),
-                 step=WALK_PUSH_STEP, phase=phase, duration=DURATION)]
+        GaitPush(force=impulse / DURATION, direction=horizontal(az_deg), step=WALK_PUSH_STEP,
+                 phase=phase, duration=DURATION)]
     return od.walk_settings(on, None, WALK_STEPS, pushes=pushes, **kw)
+
+
+@dataclass(frozen=True)
+class WalkingPush:
+    """The walking push's geometry: the pattern, the middle of the pushed single support (its
+    time, the support's footstep index and side), the CoM ground projection there, the push's
+    azimuth (outward of the support foot), the distance d to that sole's edge, and the bound."""
+    pattern: object
+    t_push: float
+    footstep: int
+    side: str
+    com: np.ndarray
+    azimuth_deg: float
+    d: float
+    bound: float
+
+
+def walking_push() -> WalkingPush:
+    """The walking push of this section, and its capture-point bound m omega d."""
+    model = load_model()
+    walk_p = make_pattern(od.walk_settings(True, None, WALK_STEPS))
+    t_push, fs_idx, side = walk_push_time(walk_p)
+    c_walk = walk_p.com[int(round(t_push / walk_p.dt)), :2]
+    az = -90.0 if side == "R" else 90.0
+    d = edge_distance(sole_corners(walk_p.footsteps[fs_idx], model.sole), c_walk,
+                      np.array(horizontal(az)[:2]))
+    omega = math.sqrt(GRAVITY / walk_p.z_c)
+    return WalkingPush(walk_p, t_push, fs_idx, side, c_walk, az, d, model.mass * omega * d)
+
+
+def bisection_range(bound: float, levels: int) -> tuple[float, float]:
+    """[0, hi] and the resolution of a push bisection: hi = HI_FACTOR x bound rounded up to
+    whole N s, in 2**levels intervals."""
+    hi = float(math.ceil(HI_FACTOR * bound))
+    return hi, hi / 2 ** levels
 
 
 def run(ctx: Context) -> Section:
@@ -111,22 +195,18 @@ def run(ctx: Context) -> Section:
     omega = math.sqrt(GRAVITY / stand_p.z_c)
     poly_stand = np.vstack([sole_corners(f, sole) for f in stand_p.footsteps[:2]])
     # Walking: the right sole alone, the push outward (to the right).
-    walk_p = make_pattern(od.walk_settings(True, None, WALK_STEPS))
-    t_push, fs_idx, side = walk_push_time(walk_p)
-    kw = int(round(t_push / walk_p.dt))
-    c_walk = walk_p.com[kw, :2]
-    az_walk = -90.0 if side == "R" else 90.0
-    poly_walk = sole_corners(walk_p.footsteps[fs_idx], sole)
+    wp = walking_push()
+    walk_p, t_push, fs_idx, side, c_walk, az_walk = (wp.pattern, wp.t_push, wp.footstep,
+                                                     wp.side, wp.com, wp.azimuth_deg)
 
     phases = QUICK_WALK_PHASES if quick else WALK_PHASES
     cases = []   # (key, label, az, d, make(on, J, start index))
     for key, (label, az) in DIRECTIONS.items():
-        u = np.array([math.cos(math.radians(az)), math.sin(math.radians(az))])
+        u = np.array(horizontal(az)[:2])
         d = edge_distance(poly_stand, c_stand, u)
         cases.append((f"stand_{key}", f"standing, {label}", az, d,
                       lambda on, J, k, az=az: stand_settings(on, J, az)))
-    u = np.array([0.0, -1.0 if side == "R" else 1.0])
-    d_walk = edge_distance(poly_walk, c_walk, u)
+    d_walk = wp.d
     cases.append(("walk_side", f"walking, sideways ({'right' if side == 'R' else 'left'}, "
                                f"outward of the {side} support foot, at "
                                f"{', '.join(f'{p:g}' for p in phases)} of its single support, "
@@ -137,17 +217,16 @@ def run(ctx: Context) -> Section:
 
     searches, bounds = [], {}
     for key, label, az, d, make in cases:
-        bound = m * omega * d
+        bound = wp.bound if key == "walk_side" else m * omega * d
         bounds[key] = (d, bound)
-        hi = math.ceil(HI_FACTOR * bound)
-        res = hi / 2 ** levels
+        hi, res = bisection_range(bound, levels)
         walking = key.startswith("walk")
         starts = len(phases) if walking else 1
         for on in (True, False):
             survives = od.walked_all if walking else (lambda s: not s["fell"])
             searches.append(Bisection(f"push_{key}_{'on' if on else 'off'}",
                                       lambda J, k=0, make=make, on=on: Job("", make(on, J, k)),
-                                      0.0, float(hi), res, survives=survives, starts=starts,
+                                      0.0, hi, res, survives=survives, starts=starts,
                                       needed=min(WALK_NEEDED, starts) if walking else None))
     ctx.campaign.bisect(searches, "push bisections")
     found = {b.name: dict(od.bisection_outcome(b, b.commands), resolution=b.resolution)
@@ -230,13 +309,36 @@ def run(ctx: Context) -> Section:
                         "and the largest push is then set by the CoM passing over the sole "
                         "edge, which no ankle torque can prevent; the LIPM tracking of eq. 26 "
                         "moves the ZMP reference, but its ZMP is already at the edge.")
+    stiff = stiff_ankle_runs(ctx, weaker, found, {key: az for key, _, az, *_ in cases})
+    metrics["stiff_ankle"] = {key: {k: v for k, v in p.items() if k != "runs"}
+                              | {"runs": [{"impulse_Ns": J, "fell": f, "command": c}
+                                          for J, f, c in p["runs"]]}
+                              for key, p in stiff.items()}
     if weaker:
         findings.append(f"- Standing, the stabilizer on survives less than off "
-                        f"({', '.join(weaker)}): the foot torque damping of eq. 14-17 yields "
-                        "the feet to the measured torque (a compliant ankle), and the force "
-                        "difference control of eq. 18-21 lowers the loaded leg, so the body "
-                        "tilts further before the controller pushes back than the stiff "
-                        "position-held robot does.")
+                        f"({', '.join(weaker)}): off, the position-held robot tips onto its "
+                        "sole edge as one rigid body and comes back; on, the foot torque "
+                        "damping of eq. 14-17 yields the ankles to the measured torque, so the "
+                        "feet stay flat and the body pivots at the ankles, its CoM passing the "
+                        "edge.")
+    for key, p in stiff.items():
+        runs = "; ".join(f"{J:.3g} N s {'falls' if f else 'survives'}" for J, f, _ in p["runs"])
+        at_off = [not f for J, f, _ in p["runs"] if J == found[f"push_{key}_off"]["result"]]
+        above = [not f for J, f, _ in p["runs"] if J == found[f"push_{key}_off"]["failed_at"]]
+        if at_off and at_off[0] and not (above and above[0]):
+            why = ("the yielding ankle is what off has over on, and a stiffer ankle gets on "
+                   "what off has, no more: the limit is the robot tipping over its sole edge")
+        elif above and above[0]:
+            why = ("a stiffer ankle gets past off: the default gain, chosen on the walking "
+                   "terrain, gives this much standing push away")
+        else:
+            why = "a stiffer ankle does not get on what off has: the yield is not all of it"
+        findings.append(f"- {key}, with `{p['parameter']}` x {STIFF_ANKLE_FACTOR:g} "
+                        f"({p['value']:g} instead of {p['default']:g} N m s/rad), on: {runs} "
+                        f"(off survives {found[f'push_{key}_off']['result']:.3g}): {why}.")
+        for J, f, c in p["runs"]:
+            cmd_lines.append(f"- `push_{key}_stiff_ankle` at {J:.3g} N s "
+                             f"({'fell' if f else 'survived'}): `{c}`")
 
     md = f"""
 Pushes of {DURATION:g} s at the pelvis origin (link BODY), horizontal. Standing: scenario
@@ -248,7 +350,10 @@ survives = no fall and all steps completed, from at least {min(WALK_NEEDED, len(
 these {len(phases)} phases. Bisection over [0, {HI_FACTOR:g} x bound] in {2 ** levels}
 intervals; trials listed as impulse + survived / x failed, with the steps walked and the fall
 time standing (the zero-impulse run is shared by the standing directions), with the phases
-that walked (k/n) walking.
+that walked (k/n) walking. Where off survives more than on standing, on runs again at off's
+result and at off's first failure with the foot damping gain of the push's axis (eq. 16-17:
+`D_pitch` forward and backward, `D_roll` sideways) times {STIFF_ANKLE_FACTOR:g}: the "stiff
+ankle" runs of the findings.
 
 The bound m omega d: m = {m:.2f} kg (`load_model().mass`), omega = sqrt(g / z_c) =
 {omega:.3f} 1/s with z_c = {stand_p.z_c:g} m (the pattern's CoM height, `lipm.z_c`), d = the
@@ -263,7 +368,8 @@ distance): both soles standing, the {side} sole alone walking. CoM at the push: 
 {md_table(["push", "d [mm]", "bound m omega d [N s]", "largest survived, on", "off",
            "on / bound", "resolution [N s]", "trials on", "trials off"], rows)}
 
-Decisive trials (the first failure above the result, and the result):
+Decisive trials (the first failure above the result, and the result), and the stiff-ankle
+runs:
 
 """ + "\n".join(cmd_lines) + """
 

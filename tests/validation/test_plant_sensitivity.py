@@ -52,7 +52,7 @@ def test_each_threshold_is_bracketed_to_its_resolution(section):
     sec, _ = section
     for key, _, profile, scale in ps.PLANTS:
         limits = LIMITS[(profile, scale)]
-        for i, s in enumerate(ps.SEARCHES):
+        for i, s in enumerate(ps.search_table()):
             r = sec.metrics[key][s.name]
             if limits is None:
                 assert r["result"] is None and len(r["trials"]) == 1, (key, s.name)
@@ -75,7 +75,8 @@ def test_every_start_runs(section):
     _, c = section
     for k in range(5):
         assert f"sensitivity_bush_x1_slope_0_{k}" in c.names      # lo, every start position
-        assert f"sensitivity_bush_x1_push_16_{k}" in c.names      # hi, every gait phase
+        push_hi = ps.search_table()[2].hi
+        assert f"sensitivity_bush_x1_push_{push_hi:g}_{k}" in c.names   # hi, every gait phase
 
 
 def test_quick_mode_runs_one_start_per_value(tmp_path):
@@ -85,5 +86,14 @@ def test_quick_mode_runs_one_start_per_value(tmp_path):
     sec = ps.run(Context(tmp_path / "no.fmu", tmp_path, c, quick=True))
     assert set(k for k in sec.metrics if k.startswith(("bush", "rigid"))) == set(ps.QUICK_PLANTS)
     slope = sec.metrics["bush_x1"]["slope"]
-    assert [v for v, _ in slope["trials"]] == [0.0, ps.SEARCHES[0].resolution]
+    assert [v for v, _ in slope["trials"]] == [0.0, ps.search_table()[0].resolution]
     assert sec.metrics["rigid"]["slope"]["result"] is None
+
+
+def test_the_push_search_tries_values_of_the_push_sections_bisection():
+    """The walking push's range is the push section's (HI_FACTOR x its capture-point bound),
+    at every second of its 16 intervals, so the default plant's trials are that section's."""
+    push = next(s for s in ps.search_table() if s.name == "push")
+    hi, res = pr.bisection_range(pr.walking_push().bound, pr.LEVELS)
+    assert push.hi == hi and push.hi >= pr.HI_FACTOR * pr.walking_push().bound
+    assert math.isclose(push.resolution, 2 * res)

@@ -69,3 +69,57 @@ def test_an_off_walk_that_falls_unpushed_is_said_so(tmp_path):
     assert sec.metrics["bisections"]["push_walk_side_off"]["result"] is None
     line = next(x for x in sec.markdown.splitlines() if "unpushed run already fails" in x)
     assert "with the stabilizer off;" in line and "on survives" in line
+
+
+class OffStandsMore(PushStandIn):
+    """Standing, off survives up to 15 N s and on up to 13, except that on with a foot damping
+    gain at least four times the default (a stiff ankle) survives what off does."""
+    OFF_LIMIT, DEFAULT_D = 15.0, 60.0
+
+    @staticmethod
+    def summary(s):
+        out = PushStandIn.summary(s)
+        if s.scenario == "stand":
+            impulse = sum(p.force * p.duration for p in s.pushes)
+            stiff = any(v >= 4 * OffStandsMore.DEFAULT_D for k, v in s.fmu_parameters.items()
+                        if k.startswith("foot_damping.D_"))
+            limit = (OffStandsMore.OFF_LIMIT if not s.stabilizer or stiff
+                     else PushStandIn.STAND_LIMIT)
+            walks = impulse <= limit
+            out.update(fell=not walks, steps_completed=1 if walks else 0,
+                       fall_time=None if walks else 3.0)
+        return out
+
+
+def test_a_stiff_ankle_is_tried_where_off_stands_more(tmp_path, monkeypatch):
+    """Where off survives more than on standing, on runs again at off's result and at off's
+    first failure with the push axis's damping gain x STIFF_ANKLE_FACTOR (D_pitch forward and
+    backward, D_roll sideways), and the finding says which of the two it survived."""
+    from validation import step_response
+    monkeypatch.setattr(step_response, "foot_damping_defaults",
+                        lambda fmu: {"D_pitch": OffStandsMore.DEFAULT_D, "D_roll": 150.0,
+                                     "T_support": 1.5})
+    c = OffStandsMore(tmp_path / "runs")
+    sec = pr.run(Context(tmp_path / "no.fmu", tmp_path, c))
+    found = sec.metrics["bisections"]
+    stiff = sec.metrics["stiff_ankle"]
+    assert set(stiff) == {"stand_forward", "stand_backward", "stand_left", "stand_right"}
+    fwd = stiff["stand_forward"]
+    assert fwd["parameter"] == "foot_damping.D_pitch"
+    assert fwd["value"] == pr.STIFF_ANKLE_FACTOR * OffStandsMore.DEFAULT_D
+    assert stiff["stand_left"]["parameter"] == "foot_damping.D_roll"
+    off = found["push_stand_forward_off"]
+    assert [r["impulse_Ns"] for r in fwd["runs"]] == [off["result"], off["failed_at"]]
+    assert [r["fell"] for r in fwd["runs"]] == [False, True]       # what off has, no more
+    # (surviving off's result needs the gain raised: the stand-in's on falls there otherwise)
+    assert [r["command"] for r in fwd["runs"]] == [
+        f"cmd push_stand_forward_stiff_ankle_{r['impulse_Ns']:g}" for r in fwd["runs"]]
+    line = next(x for x in sec.markdown.splitlines() if x.startswith("- stand_forward, with"))
+    assert "gets on what off has, no more" in line
+
+
+def test_no_stiff_ankle_runs_where_on_stands_as_much_as_off(tmp_path):
+    c = PushStandIn(tmp_path / "runs")
+    sec = pr.run(Context(tmp_path / "no.fmu", tmp_path, c))
+    assert sec.metrics["stiff_ankle"] == {}
+    assert not [n for n in c.names if "stiff_ankle" in n]
