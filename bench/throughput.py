@@ -55,8 +55,12 @@ def loop_breakdown(summary: dict, dt: float) -> dict:
 
 
 def _plant(pattern, **kw):
+    """The PyBullet plant as master.run builds it for `pattern` (its held joints locked)."""
     import math
     from pybullet_host.plant import Plant
+    from pybullet_host.plant_description import locked_joints_of, plant_description
+    kw.setdefault("locked_joints", locked_joints_of(plant_description(), pattern.joint_names,
+                                                    pattern.q))
     plant = Plant(control_dt=pattern.dt, **kw)
     soles0 = pattern.soles[0]
     xy = 0.5 * (soles0[0, :2] + soles0[1, :2])

@@ -4,7 +4,9 @@
 For each engine: the plant standing (bent knees, flat ground, settled 0.5 s), then N physics
 steps held, timed two ways: the engine's own step alone (`p.stepSimulation`, `mj_step`), and
 the plant's step (`Plant.hold`: the servo and bush updates of each step and the sensors' work
-per 5 ms period included). Median of 5 repeats; figures only (a loaded machine moves them)."""
+per 5 ms period included). PyBullet's plant locks the joints a run would lock
+(`plant_description.Physics.lockable_joints`). Median of 5 repeats; figures only (a loaded
+machine moves them)."""
 from __future__ import annotations
 
 import argparse
@@ -23,7 +25,12 @@ def _time(f, n: int, repeats: int = 5) -> float:
 
 def measure(engine: str, steps: int) -> dict:
     from pybullet_host.plant_interface import plant_class
-    pl = plant_class(engine)()
+    kw = {}
+    if engine == "pybullet":
+        # As a run builds it: the lockable joints, which the bent-knee stand holds at 0, locked.
+        from pybullet_host.plant_description import plant_description
+        kw["locked_joints"] = dict.fromkeys(plant_description().physics.lockable_joints, 0.0)
+    pl = plant_class(engine)(**kw)
     try:
         pl.stand(settle=0.5)
         if engine == "mujoco":

@@ -239,6 +239,11 @@ def _run_arguments(p: argparse.ArgumentParser):
                    help="scale the plant's link masses (the FMU keeps the nominal mass)")
     g.add_argument("--solver-iterations", type=int,
                    help="PyBullet solver iterations per 1 ms step (default 15)")
+    g.add_argument("--servo-every-joint", action="store_true",
+                   help="PyBullet: a position motor on every joint, also on the neck, face, arm "
+                        "and hand joints the pattern holds still (by default those are fixed "
+                        "joints at their reference: the same rigid joint, without the motor's "
+                        "cost)")
     g.add_argument("--physics-dt", type=float, default=1e-3, metavar="S",
                    help="physics step (s, default 0.001; it must divide the 5 ms control "
                         "period): a stiffer foot bush (--bush-scale) needs a shorter one")
@@ -277,7 +282,8 @@ def settings_from(args) -> RunSettings:
                        fmu_parameters=dict(args.param), terrain=args.terrain,
                        pushes=list(args.push), sensor_model=sensor_model,
                        mass_scale=args.mass_scale, solver_iterations=args.solver_iterations,
-                       physics_dt=args.physics_dt, gui=args.gui,
+                       physics_dt=args.physics_dt, lock_still_joints=not args.servo_every_joint,
+                       gui=args.gui,
                        progress=False if args.no_progress else None,
                        snapshot_times=tuple(args.snapshot))
 

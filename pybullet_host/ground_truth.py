@@ -209,7 +209,5 @@ def measure(plant, zmp_height: float | None) -> GroundTruth:
     """The truth of `plant` (a `plant.Plant`) now; `zmp_height` as in Plant.ground_truth."""
     row = np.empty(len(TRUTH_COLUMNS))
     R_B, sole_R = measure_row(plant, zmp_height, row)
-    states = p.getJointStates(plant.robot, plant._joint_idx, physicsClientId=plant.cid)
-    return GroundTruth.from_row(row, R_B, sole_R, q=np.array([s[0] for s in states]),
-                                dq=np.array([s[1] for s in states]),
-                                tau=np.array([s[3] for s in states]))
+    q, dq, tau = plant.joint_states()
+    return GroundTruth.from_row(row, R_B, sole_R, q=q, dq=dq, tau=tau)

@@ -32,7 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from .disturbances import Disturbances, GaitPush, Push
-from .plant_description import plant_description
+from .plant_description import locked_joints_of, plant_description
 from .plant_interface import SENSOR_SIZE, plant_class
 from .sensors import SensorModel
 from .stabilizer_fmu import StabilizerFMU
@@ -81,6 +81,9 @@ class RunSettings:
     mass_scale: float = 1.0             # plant masses x this; the FMU keeps the nominal mass
     solver_iterations: int | None = None
     physics_dt: float = 1e-3
+    # PyBullet: the lockable joints the pattern holds still simulated as fixed joints
+    # (plant_description.Physics.lockable_joints); False: a motor on every joint.
+    lock_still_joints: bool = True
     fall_height: float = 0.45           # pelvis height above the ground below which it fell
     fall_tilt: float = 0.6              # rad of pelvis tilt beyond which it fell
     stop_on_fall: bool = True
@@ -172,10 +175,15 @@ def run(settings: RunSettings, fmu_path: str | Path, out_dir: str | Path | None 
 
     pushes = [p.resolve(pattern) if isinstance(p, GaitPush) else p for p in s.pushes]
     Plant = plant_class(s.engine)
-    plant = Plant(terrain=s.terrain or Flat(), description=plant_description(s.plant, s.bush_scale),
+    description = plant_description(s.plant, s.bush_scale)
+    extra = {}
+    if s.lock_still_joints and s.engine == "pybullet":
+        extra["locked_joints"] = locked_joints_of(description, pattern.joint_names, pattern.q)
+    plant = Plant(terrain=s.terrain or Flat(), description=description,
                   gui=s.gui, physics_dt=s.physics_dt, solver_iterations=s.solver_iterations,
                   sensor_model=s.sensor_model, disturbances=Disturbances(pushes),
-                  payloads=s.payloads, ground_region=ground_region(pattern), control_dt=dt)
+                  payloads=s.payloads, ground_region=ground_region(pattern), control_dt=dt,
+                  **extra)
     if s.mass_scale != 1.0:
         plant.scale_masses(s.mass_scale)
     fmu = StabilizerFMU(fmu_path)
@@ -321,6 +329,9 @@ def _run(s, plant, fmu, pattern, dt, n_ticks, wall0, out_dir, name):
     # Which code stepped the plant: the MuJoCo plant's C parts or their Python twins
     # (mujoco_host/native.py); None for a plant that has no such choice.
     summary["plant_native"] = getattr(plant, "native", None)
+    # PyBullet's locked joints (none elsewhere) and how far a command ever asked one to move.
+    summary["locked_joints"] = sorted(getattr(plant, "locked_joints", {}))
+    summary["locked_command_deviation_rad"] = getattr(plant, "locked_command_deviation", 0.0)
     # s in the engine's own step over the whole run (placement and settling included): what a
     # campaign of such runs costs whatever the host does (validation/campaign_cli.py).
     summary["engine_seconds"] = plant.engine_seconds

@@ -7,7 +7,8 @@ truth for traces and validation only (`ground_truth()`), never for the controlle
 What is simulated is the model file plus one plant description (`plant_description.py`, every
 figure with its source; profiles `compliant`, the default, and `rigid`):
 - the multibody (`plant_model.py`): the model file's links and joints, the foot bush between
-  each ankle F/T sensor and its sole plate, the sole's contact shape, payloads;
+  each ankle F/T sensor and its sole plate, the sole's contact shape, payloads, and the joints
+  a run locks (`locked_joints`: those the pattern holds still, fixed at their reference);
 - the servos (`servos.py`), the bush's spring-dampers (`foot_compliance.py`), the sole contact
   (`contact.py`), the terrain (`terrain.py`), pushes (`disturbances.py`), sensor imperfections
   (`sensors.py`), ground truth (`ground_truth.py`), the standing placement (`placement.py`).
@@ -90,6 +91,11 @@ class Plant(PlantInterface):
                            the terrain's own extent)
       control_dt         : s, default duration of `step()`
       urdf_path          : the model file (default robot_model/hrp4c.urdf)
+      locked_joints      : {joint name: angle} of servo joints simulated as fixed at that angle
+                           (`plant_description.locked_joints_of`: lockable joints the pattern
+                           holds still); their encoders read that angle, their commands are
+                           not followed (`locked_command_deviation` says by how much they
+                           differed)
     """
 
     engine = "pybullet"
@@ -103,7 +109,7 @@ class Plant(PlantInterface):
                  sensor_model: SensorModel | None = None,
                  disturbances: Disturbances | None = None, payloads=(),
                  ground_region=None, control_dt: float = CONTROL_DT, urdf_path=None,
-                 gravity: float = GRAVITY):
+                 gravity: float = GRAVITY, locked_joints: dict | None = None):
         d = plant_description(description) if isinstance(description, str) else description
         self.description = _overridden(d, physics_dt, solver_iterations, contact_stiffness,
                                        contact_damping, friction, position_gain, velocity_gain,
@@ -135,7 +141,7 @@ class Plant(PlantInterface):
         self.terrain_ids = list(self.terrain.build(cid, region=ground_region))
 
         self.plant_model = build_plant_model(self.description, self.payloads, self.model_path,
-                                             physics_dt=self.physics_dt)
+                                             physics_dt=self.physics_dt, locked=locked_joints)
         path = self.plant_model.write()
         try:
             self.robot = p.loadURDF(path, [0, 0, 1], flags=p.URDF_USE_INERTIA_FROM_FILE,
@@ -169,9 +175,20 @@ class Plant(PlantInterface):
         self.joint_names = tuple(pm.joint_names)
         self.n_joints = len(self.joint_names)
         self._joint_idx = [by_name[n][0] for n in self.joint_names]
-        self.joint_lower = np.array([by_name[n][8] for n in self.joint_names])
-        self.joint_upper = np.array([by_name[n][9] for n in self.joint_names])
-        self.joint_effort = np.array([by_name[n][10] for n in self.joint_names])
+        # Limits from the model file (a locked joint's PyBullet joint is fixed: it has none).
+        self.joint_lower = np.array(model.lower, float)
+        self.joint_upper = np.array(model.upper, float)
+        self.joint_effort = np.array([model.joints[n].effort for n in self.joint_names], float)
+        # Servoed joints (model positions, PyBullet indices) and the locked ones' angles.
+        locked = pm.locked
+        self.locked_joints = dict(locked)
+        self._servo_pos = np.array([k for k, n in enumerate(self.joint_names) if n not in locked],
+                                   dtype=int)
+        self._servo_idx = [self._joint_idx[k] for k in self._servo_pos]
+        self._locked_pos = np.array([k for k, n in enumerate(self.joint_names) if n in locked],
+                                    dtype=int)
+        self._locked_q = np.array([locked.get(n, 0.0) for n in self.joint_names])
+        self.locked_command_deviation = 0.0
         self._ft_idx = {s: by_name[j][0] for s, j in pm.ft_joint.items()}
         self._ft_link_idx = {s: link_index[n] for s, n in pm.ft_link.items()}
         self._contact_idx = {s: link_index[n] for s, n in pm.contact_link.items()}
@@ -184,7 +201,7 @@ class Plant(PlantInterface):
         self._imu_mount_R = matrix_from_rpy(mount[0].origin_rpy)
         self._chest_idx = link_index[CHEST_LINK]
         # One getJointStates call reads encoders and both F/T sensors.
-        self._state_idx = self._joint_idx + [self._ft_idx["R"], self._ft_idx["L"]]
+        self._state_idx = self._servo_idx + [self._ft_idx["R"], self._ft_idx["L"]]
         self._sole_box = placement.sole_boxes(self.model_path)
         # Leg joints (model positions) of each sole: the servo joints on its chain to BODY.
         parent = {info[0]: info[16] for info in infos}
@@ -233,8 +250,9 @@ class Plant(PlantInterface):
             ls = p.getLinkState(rob, l, physicsClientId=cid)
             self._ft_rot[s] = matrix_of_quaternion(ls[3])
 
-        self.servos = PositionServos(cid, rob, self._joint_idx, self.joint_effort,
-                                     self.description.servos, self.physics_dt)
+        self.servos = PositionServos(cid, rob, self._servo_idx, self._servo_pos,
+                                     self.joint_effort[self._servo_pos],
+                                     self.description.servos, self.physics_dt, self.n_joints)
         self.bush = None
         if self.description.bush is not None:
             joints = {s: [by_name[n][0] for n in names]
@@ -272,7 +290,8 @@ class Plant(PlantInterface):
         v_com = np.asarray(vel, float) + cross(omega, R @ self._base_c)
         p.resetBaseVelocity(rob, v_com.tolist(), omega.tolist(), physicsClientId=cid)
         dq = np.zeros(self.n_joints) if dq is None else np.asarray(dq, float)
-        p.resetJointStatesMultiDof(rob, self._joint_idx, [[v] for v in q], [[v] for v in dq],
+        q, dq = np.asarray(q, float)[self._servo_pos], dq[self._servo_pos]
+        p.resetJointStatesMultiDof(rob, self._servo_idx, [[v] for v in q], [[v] for v in dq],
                                    physicsClientId=cid)
         if self.bush is not None:
             self.bush.reset()
@@ -326,6 +345,11 @@ class Plant(PlantInterface):
 
     def _run(self, q_cmd: np.ndarray, n: int) -> None:
         cid = self.cid
+        if len(self._locked_pos):
+            # A locked joint does not follow its command: say by how much the commands asked
+            # it to (0 when the FMU passes the pattern's held reference through).
+            dev = float(np.max(np.abs(q_cmd[self._locked_pos] - self._locked_q[self._locked_pos])))
+            self.locked_command_deviation = max(self.locked_command_deviation, dev)
         pushes = len(self.disturbances) > 0
         bush = self.bush
         for _ in self.servos.interpolate(q_cmd, n):
@@ -391,12 +415,23 @@ class Plant(PlantInterface):
         v_imu = np.array(vc) + cross(omega, r)
         return R_B @ self._imu_mount_R, p_imu, v_imu, omega
 
+    def joint_states(self):
+        """(q, dq, tau) of the 42 servo joints, model order; a locked joint at its angle, at
+        rest, without servo torque."""
+        states = p.getJointStates(self.robot, self._servo_idx, physicsClientId=self.cid)
+        q, dq, tau = self._locked_q.copy(), np.zeros(self.n_joints), np.zeros(self.n_joints)
+        q[self._servo_pos] = [s[0] for s in states]
+        dq[self._servo_pos] = [s[1] for s in states]
+        tau[self._servo_pos] = [s[3] for s in states]
+        return q, dq, tau
+
     def _ideal_into(self, out: np.ndarray) -> None:
         """The ideal sensor vector (`plant_interface.SENSOR_VECTOR` order) into `out`."""
         states = p.getJointStates(self.robot, self._state_idx, physicsClientId=self.cid)
-        n = self.n_joints
-        out[:n] = np.fromiter((s[0] for s in states[:n]), float, n)
-        for side, st in (("R", states[n]), ("L", states[n + 1])):
+        n, m = self.n_joints, len(self._servo_pos)
+        out[:n] = self._locked_q
+        out[self._servo_pos] = np.fromiter((s[0] for s in states[:m]), float, m)
+        for side, st in (("R", states[m]), ("L", states[m + 1])):
             r = np.asarray(st[2], float)
             Rf = self._ft_rot[side]
             # PyBullet's reading on the fixed sensor joint is minus the wrench the foot below

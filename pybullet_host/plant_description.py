@@ -163,14 +163,40 @@ class Servos:
     velocity_feedforward: bool = True
 
 
+# The neck, face, arm and hand joints: nothing in the stabilizer moves them (the FMU passes
+# their references through; it moves the legs and the chest), and the patterns of this project
+# hold them still.
+HEAD_ARM_AND_HAND_JOINTS = (
+    "NECK_Y", "NECK_R", "NECK_P", "EYEBROW_P", "EYELID_P", "EYE_P", "EYE_Y", "MOUTH_P",
+    "LOWERLIP_P", "UPPERLIP_P", "CHEEK_P",
+    *(f"{side}_{j}" for side in "RL" for j in ("SHOULDER_P", "SHOULDER_R", "SHOULDER_Y",
+                                               "ELBOW_P", "WRIST_Y", "WRIST_R", "HAND_J0",
+                                               "HAND_J1")))
+
+
 @dataclass(frozen=True)
 class Physics:
     """Fixed step 1 ms (the servos' and the bush's integration step) and 15 PGS iterations of
     Bullet's solver (against 200 iterations, a +-2 cm CoM sway differs by 1.2 mm of ZMP and
-    0.1 mm of CoM; 20-50 are no better until 100)."""
+    0.1 mm of CoM; 20-50 are no better until 100).
+
+    `lockable_joints`: servo joints that PyBullet simulates as fixed joints at their reference
+    when the run's pattern holds that reference constant (`locked_joints_of`). Each position
+    motor is a constraint row of Bullet's solver, and the 42 motors are most of its step's cost
+    (75-85 %, measured when the plant was first built); a position motor holding a constant
+    reference is already a rigid joint up to its torque limit (`Servos`), so the locked joint
+    is the same model for as long as the servo would not saturate. Measured with a motor on
+    every joint (`--servo-every-joint`): the largest torque of any of these joints is 3.4 N.m
+    (NECK_P, 7 % of its limit) over the paper's 20-step walk, 3.7 N.m under a 26 N s sideways
+    push standing. Locking them took the physics of the paper's 20-step walk from 3,825 to
+    1,456 us a 5 ms period; its outcomes and the outdoor and push campaigns' are the same but
+    one push interval, the lateral tracking figures moved towards the 50-iteration ones (README,
+    "Running the closed loop"). MuJoCo's servos cost little and it simulates every joint as a
+    servo."""
 
     dt: float = 1e-3
     solver_iterations: int = 15
+    lockable_joints: tuple = HEAD_ARM_AND_HAND_JOINTS
 
 
 @dataclass(frozen=True)
@@ -209,6 +235,19 @@ PROFILES = {
     "compliant": PlantDescription("compliant"),
     "rigid": PlantDescription("rigid", bush=None, sole=RIGID_SOLE),
 }
+
+
+def locked_joints_of(description: PlantDescription, joint_names, ref_q) -> dict:
+    """{joint name: angle} of the lockable joints whose reference (ref_q: (ticks, joints) in
+    the order of joint_names) is the same at every tick."""
+    ref_q = np.asarray(ref_q, float)
+    out = {}
+    for j, name in enumerate(joint_names):
+        if name in description.physics.lockable_joints:
+            col = ref_q[:, j]
+            if np.all(col == col[0]) and np.isfinite(col[0]):
+                out[name] = float(col[0])
+    return out
 
 
 def plant_description(profile: str = "compliant", bush_scale: float = 1.0) -> PlantDescription:

@@ -9,13 +9,17 @@ The model file stays the one source of the robot's figures; this module only add
   the foot's total mass and centre of mass stay the model file's. The F/T sensor stays on the
   fixed joint `*_ANKLE_FT` above the bush.
 - the sole's contact shape: spheres on a grid spanning the sole polygon, or the model file's box;
-- payloads: a box of the given mass fixed to a named link (a load the controller is not told of).
+- payloads: a box of the given mass fixed to a named link (a load the controller is not told of);
+- locked joints: a servo joint that the run never moves (`Physics.lockable_joints`, held still
+  by the pattern) becomes a fixed joint at its held angle (its origin turned about its axis by
+  the angle), so that PyBullet spends no motor constraint on it.
 
 The bush joints are not servo joints: they are not among the model's 42 joints and the plant
 drives them with the bush's spring-damper torques (`foot_compliance.py`).
 """
 from __future__ import annotations
 
+import math
 import os
 import tempfile
 import xml.etree.ElementTree as ET
@@ -26,6 +30,7 @@ import numpy as np
 from robot_model import URDF_PATH, load_model
 
 from .plant_description import PlantDescription
+from .rotations import matrix_from_rpy, rpy_from_matrix
 
 SIDES = ("R", "L")
 FT_SENSOR_LINK = {"R": "R_SOLE_LINK", "L": "L_SOLE_LINK"}     # the model file's sole frames
@@ -59,6 +64,7 @@ class PlantModel:
     ft_link: dict = field(default_factory=lambda: dict(FT_SENSOR_LINK))
     contact_link: dict = field(default_factory=dict)  # side -> link that touches the ground
     payload_links: tuple = ()
+    locked: dict = field(default_factory=dict)        # joint name -> the angle it is fixed at
 
     def write(self) -> str:
         """The URDF in a temporary file (the caller deletes it once loaded)."""
@@ -126,8 +132,30 @@ def _add_spheres(link_el, centre, size, sole):
         ET.SubElement(ET.SubElement(c, "geometry"), "sphere", radius=repr(sole.radius))
 
 
+def _lock(joint_el, angle: float) -> None:
+    """A revolute joint element made fixed at `angle`: its origin turned about its axis."""
+    origin = joint_el.find("origin")
+    rpy = [float(v) for v in origin.get("rpy", "0 0 0").split()]
+    axis = np.array([float(v) for v in joint_el.find("axis").get("xyz").split()])
+    axis = axis / np.linalg.norm(axis)
+    R = matrix_from_rpy(rpy) @ _axis_rotation(axis, angle)
+    origin.set("rpy", _fmt(rpy_from_matrix(R)))
+    joint_el.set("type", "fixed")
+    for tag in ("axis", "limit", "dynamics"):
+        for el in joint_el.findall(tag):
+            joint_el.remove(el)
+
+
+def _axis_rotation(u: np.ndarray, angle: float) -> np.ndarray:
+    """Rotation by `angle` about the unit axis u (Rodrigues)."""
+    K = np.array([[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]])
+    return np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * (K @ K)
+
+
 def build_plant_model(description: PlantDescription, payloads=(), model_path=URDF_PATH,
-                      physics_dt: float | None = None) -> PlantModel:
+                      physics_dt: float | None = None, locked: dict | None = None) -> PlantModel:
+    """locked: {joint name: angle}, servo joints to fix at these angles (each must be a
+    revolute joint of the model and in `description.physics.lockable_joints`)."""
     model = load_model(model_path)
     tree = ET.parse(str(model_path))
     root = tree.getroot()
@@ -135,6 +163,17 @@ def build_plant_model(description: PlantDescription, payloads=(), model_path=URD
     dt = description.physics.dt if physics_dt is None else physics_dt
     out = PlantModel(urdf="", joint_names=model.joint_names)
     sole = description.sole
+    joint_els = {el.get("name"): el for el in root.findall("joint")}
+    for name, angle in (locked or {}).items():
+        if name not in description.physics.lockable_joints:
+            raise ValueError(f"joint {name!r} may not be locked (Physics.lockable_joints)")
+        el = joint_els.get(name)
+        if el is None or el.get("type") != "revolute":
+            raise ValueError(f"locked joint {name!r}: not a revolute joint of {model_path}")
+        if not math.isfinite(angle):
+            raise ValueError(f"locked joint {name!r}: angle {angle!r} is not finite")
+        _lock(el, float(angle))
+        out.locked[name] = float(angle)
 
     for side in SIDES:
         sensor = links[FT_SENSOR_LINK[side]]

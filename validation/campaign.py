@@ -135,6 +135,8 @@ def command_line(s: RunSettings, name: str = "trace", out: str = "build/runs") -
         args += ["--solver-iterations", str(s.solver_iterations)]
     if s.physics_dt != 1e-3:
         args += ["--physics-dt", f"{s.physics_dt:g}"]
+    if not s.lock_still_joints:
+        args += ["--servo-every-joint"]
     args += ["--out", out, "--name", name]
     return shlex.join(args)
 

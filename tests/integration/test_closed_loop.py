@@ -28,6 +28,17 @@ def test_walks_four_steps_without_falling(walk):
     assert abs(advance - planned) < 0.05, (advance, planned)
 
 
+def test_the_joints_the_pattern_holds_still_are_locked_and_never_asked_to_move(walk):
+    """PyBullet simulates the lockable joints the pattern holds still as fixed joints
+    (plant_description.Physics.lockable_joints); the FMU passes their references through, so
+    no command ever differs from the locked angle."""
+    from pybullet_host.plant_description import plant_description
+    s = walk.summary
+    lockable = set(plant_description().physics.lockable_joints)
+    assert set(s["locked_joints"]) == lockable          # the paper's walk holds all of them
+    assert s["locked_command_deviation_rad"] == 0.0
+
+
 def test_zmp_and_com_track_the_pattern(walk):
     """The bound comes from the sole: the pattern puts its single-support ZMP at the centre of
     the support sole's polygon (0.16 m x 0.076 m); a realized ZMP whose RMS distance from it

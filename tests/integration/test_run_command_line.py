@@ -38,6 +38,16 @@ def test_a_stiff_plant_run_reads_back_with_its_physics_step():
     assert "--physics-dt" not in command_line(RunSettings(), "x")
 
 
+def test_a_run_with_every_joint_servoed_reads_back():
+    """PyBullet's locked joints are the default; a run with a motor on every joint says so."""
+    s = RunSettings(scenario="walk", steps=4, lock_still_joints=False)
+    text = command_line(s, "x")
+    assert "--servo-every-joint" in text
+    assert settings_key(parse(text)) == settings_key(s)
+    assert "--servo-every-joint" not in command_line(RunSettings(), "x")
+    assert parse(command_line(RunSettings(), "x")).lock_still_joints
+
+
 @pytest.mark.parametrize("text", ["lipm.p_aux.x=0.02", "x:lipm.p_aux.x=0.02", "2:lipm.p_aux.x"])
 def test_param_at_needs_a_time_and_an_assignment(text):
     with pytest.raises(argparse.ArgumentTypeError, match="--param"):
