@@ -188,6 +188,7 @@ class Plant(PlantInterface):
         self._locked_pos = np.array([k for k, n in enumerate(self.joint_names) if n in locked],
                                     dtype=int)
         self._locked_q = np.array([locked.get(n, 0.0) for n in self.joint_names])
+        self._locked_angles = self._locked_q[self._locked_pos]
         self.locked_command_deviation = 0.0
         self._ft_idx = {s: by_name[j][0] for s, j in pm.ft_joint.items()}
         self._ft_link_idx = {s: link_index[n] for s, n in pm.ft_link.items()}
@@ -348,7 +349,7 @@ class Plant(PlantInterface):
         if len(self._locked_pos):
             # A locked joint does not follow its command: say by how much the commands asked
             # it to (0 when the FMU passes the pattern's held reference through).
-            dev = float(np.max(np.abs(q_cmd[self._locked_pos] - self._locked_q[self._locked_pos])))
+            dev = float(np.max(np.abs(q_cmd[self._locked_pos] - self._locked_angles)))
             self.locked_command_deviation = max(self.locked_command_deviation, dev)
         pushes = len(self.disturbances) > 0
         bush = self.bush

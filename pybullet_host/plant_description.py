@@ -188,8 +188,8 @@ class Physics:
     is the same model for as long as the servo would not saturate. Measured with a motor on
     every joint (`--servo-every-joint`): the largest torque of any of these joints is 3.4 N.m
     (NECK_P, 7 % of its limit) over the paper's 20-step walk, 3.7 N.m under a 26 N s sideways
-    push standing. Locking them took the physics of the paper's 20-step walk from 3,825 to
-    1,456 us a 5 ms period; its outcomes and the outdoor and push campaigns' are the same but
+    push standing. Locking them took the physics of the paper's 20-step walk from 3,271-3,997
+    to 1,658-1,828 us a 5 ms period (two runs each); its outcomes and the outdoor and push campaigns' are the same but
     one push interval, the lateral tracking figures moved towards the 50-iteration ones (README,
     "Running the closed loop"). MuJoCo's servos cost little and it simulates every joint as a
     servo."""

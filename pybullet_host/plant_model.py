@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from robot_model import URDF_PATH, load_model
+from robot_model.rotations import rot_axis
 
 from .plant_description import PlantDescription
 from .rotations import matrix_from_rpy, rpy_from_matrix
@@ -137,19 +138,13 @@ def _lock(joint_el, angle: float) -> None:
     origin = joint_el.find("origin")
     rpy = [float(v) for v in origin.get("rpy", "0 0 0").split()]
     axis = np.array([float(v) for v in joint_el.find("axis").get("xyz").split()])
-    axis = axis / np.linalg.norm(axis)
-    R = matrix_from_rpy(rpy) @ _axis_rotation(axis, angle)
+    # The joint's rotation as the FMU's kinematics has it (robot_model.rotations).
+    R = matrix_from_rpy(rpy) @ np.array(rot_axis(axis / np.linalg.norm(axis), angle))
     origin.set("rpy", _fmt(rpy_from_matrix(R)))
     joint_el.set("type", "fixed")
     for tag in ("axis", "limit", "dynamics"):
         for el in joint_el.findall(tag):
             joint_el.remove(el)
-
-
-def _axis_rotation(u: np.ndarray, angle: float) -> np.ndarray:
-    """Rotation by `angle` about the unit axis u (Rodrigues)."""
-    K = np.array([[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]])
-    return np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * (K @ K)
 
 
 def build_plant_model(description: PlantDescription, payloads=(), model_path=URDF_PATH,

@@ -105,7 +105,8 @@ def damping_gain_of(az_deg: float) -> str:
 def stiff_ankle_runs(ctx: Context, weaker: list, found: dict, az_of: dict) -> dict:
     """For each standing direction where off survives more than on: on with the push axis's
     damping gain times STIFF_ANKLE_FACTOR, at off's result and at off's first failure above it.
-    {key: {"parameter", "value", "runs": [(impulse, fell, command)]}}."""
+    {key: {"parameter", "default", "value", "impulses", "runs": [{"impulse_Ns", "fell",
+    "command"}]}}."""
     from .step_response import foot_damping_defaults
     if not weaker:
         return {}
@@ -123,8 +124,8 @@ def stiff_ankle_runs(ctx: Context, weaker: list, found: dict, az_of: dict) -> di
                             stand_settings(True, J, az_of[key], {f"foot_damping.{gain}": value})))
     outs = ctx.campaign.run(jobs, "push, stiff ankle")
     for key, p in plan.items():
-        p["runs"] = [(J, bool(outs[f"push_{key}_stiff_ankle_{J:g}"].summary["fell"]),
-                      outs[f"push_{key}_stiff_ankle_{J:g}"].command) for J in p["impulses"]]
+        p["runs"] = [{"impulse_Ns": J, "fell": bool(o.summary["fell"]), "command": o.command}
+                     for J in p["impulses"] for o in [outs[f"push_{key}_stiff_ankle_{J:g}"]]]
     return plan
 
 
@@ -310,10 +311,7 @@ def run(ctx: Context) -> Section:
                         "edge, which no ankle torque can prevent; the LIPM tracking of eq. 26 "
                         "moves the ZMP reference, but its ZMP is already at the edge.")
     stiff = stiff_ankle_runs(ctx, weaker, found, {key: az for key, _, az, *_ in cases})
-    metrics["stiff_ankle"] = {key: {k: v for k, v in p.items() if k != "runs"}
-                              | {"runs": [{"impulse_Ns": J, "fell": f, "command": c}
-                                          for J, f, c in p["runs"]]}
-                              for key, p in stiff.items()}
+    metrics["stiff_ankle"] = stiff
     if weaker:
         findings.append(f"- Standing, the stabilizer on survives less than off "
                         f"({', '.join(weaker)}): off, the position-held robot tips onto its "
@@ -322,23 +320,24 @@ def run(ctx: Context) -> Section:
                         "feet stay flat and the body pivots at the ankles, its CoM passing the "
                         "edge.")
     for key, p in stiff.items():
-        runs = "; ".join(f"{J:.3g} N s {'falls' if f else 'survives'}" for J, f, _ in p["runs"])
-        at_off = [not f for J, f, _ in p["runs"] if J == found[f"push_{key}_off"]["result"]]
-        above = [not f for J, f, _ in p["runs"] if J == found[f"push_{key}_off"]["failed_at"]]
-        if at_off and at_off[0] and not (above and above[0]):
-            why = ("the yielding ankle is what off has over on, and a stiffer ankle gets on "
-                   "what off has, no more: the limit is the robot tipping over its sole edge")
-        elif above and above[0]:
+        off = found[f"push_{key}_off"]
+        survived = {r["impulse_Ns"]: not r["fell"] for r in p["runs"]}
+        runs = "; ".join(f"{J:.3g} N s {'survives' if ok else 'falls'}"
+                         for J, ok in survived.items())
+        if survived.get(off["failed_at"]):
             why = ("a stiffer ankle gets past off: the default gain, chosen on the walking "
                    "terrain, gives this much standing push away")
+        elif survived.get(off["result"]):
+            why = ("the yielding ankle is what off has over on, and a stiffer ankle gets on "
+                   "what off has, no more: the limit is the robot tipping over its sole edge")
         else:
             why = "a stiffer ankle does not get on what off has: the yield is not all of it"
         findings.append(f"- {key}, with `{p['parameter']}` x {STIFF_ANKLE_FACTOR:g} "
                         f"({p['value']:g} instead of {p['default']:g} N m s/rad), on: {runs} "
-                        f"(off survives {found[f'push_{key}_off']['result']:.3g}): {why}.")
-        for J, f, c in p["runs"]:
-            cmd_lines.append(f"- `push_{key}_stiff_ankle` at {J:.3g} N s "
-                             f"({'fell' if f else 'survived'}): `{c}`")
+                        f"(off survives {off['result']:.3g}): {why}.")
+        for r in p["runs"]:
+            cmd_lines.append(f"- `push_{key}_stiff_ankle` at {r['impulse_Ns']:.3g} N s "
+                             f"({'fell' if r['fell'] else 'survived'}): `{r['command']}`")
 
     md = f"""
 Pushes of {DURATION:g} s at the pelvis origin (link BODY), horizontal. Standing: scenario
